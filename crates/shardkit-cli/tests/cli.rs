@@ -1,0 +1,118 @@
+//! The `shardkit` binary end to end: exit codes, JSON, errors on stderr.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn shardkit(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_shardkit"))
+        .args(args)
+        .output()
+        .expect("run shardkit")
+}
+
+fn out_dir(name: &str) -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn shared(name: &str) -> Option<PathBuf> {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/meshes")
+        .join(name);
+    if p.is_file() {
+        Some(p)
+    } else {
+        eprintln!("SKIP: {} absent", p.display());
+        None
+    }
+}
+
+#[test]
+fn slice_builtin_writes_valid_pieces_as_json() {
+    let out = out_dir("slice").join("torus.obj");
+    let o = shardkit(&[
+        "slice",
+        "builtin:torus",
+        "--plane",
+        "0,0,0,1,0,0",
+        "-o",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["valid"], true);
+    let pieces = v["pieces"].as_array().unwrap();
+    assert_eq!(pieces.len(), 2);
+    for p in pieces {
+        assert_eq!(p["closed"], true);
+        assert_eq!(p["oriented"], true);
+    }
+    assert!(v["volume_relative_error"].as_f64().unwrap() < 1e-5);
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(text.lines().filter(|l| l.starts_with("o ")).count(), 2);
+}
+
+#[test]
+fn sliced_obj_reads_back_closed() {
+    let out = out_dir("roundtrip").join("bunny.obj");
+    let o = shardkit(&["slice", "builtin:bunny", "-o", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = shardkit(&["validate", out.to_str().unwrap(), "--json"]);
+    assert!(o.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    // The pieces file holds several objects, each closed and oriented.
+    assert_eq!(v["valid"], true, "{v}");
+    let objects = v["objects"].as_array().unwrap();
+    assert!(objects.len() >= 2);
+    for o in objects {
+        assert_eq!(o["closed"], true, "{o}");
+        assert_eq!(o["oriented"], true, "{o}");
+    }
+}
+
+#[test]
+fn validate_reports_an_open_mesh() {
+    let Some(p) = shared("cube-no-bottom.obj") else {
+        return;
+    };
+    let o = shardkit(&["validate", p.to_str().unwrap(), "--json"]);
+    assert!(o.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["closed"], false);
+    assert_eq!(v["boundary_edges"], 8);
+    let strict = shardkit(&["validate", p.to_str().unwrap(), "--strict"]);
+    assert_eq!(strict.status.code(), Some(1));
+    // Slicing it needs a repair first.
+    let s = shardkit(&["slice", p.to_str().unwrap()]);
+    assert_eq!(s.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&s.stderr).contains("--repair"));
+    let s = shardkit(&["slice", p.to_str().unwrap(), "--repair", "--json"]);
+    assert!(s.status.success(), "{}", String::from_utf8_lossy(&s.stderr));
+}
+
+#[test]
+fn bad_input_gives_a_clear_error_and_nonzero_exit() {
+    let dir = out_dir("bad");
+    let bad = dir.join("bad.obj");
+    std::fs::write(&bad, "v 0 0 0\nv 1 0 0\nf 1 2 9\n").unwrap();
+    let o = shardkit(&["validate", bad.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("bad.obj"), "{err}");
+    let nan = dir.join("nan.obj");
+    std::fs::write(&nan, "v 0 0 nan\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+    let o = shardkit(&["validate", nan.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("NaN"));
+    let o = shardkit(&["validate", dir.join("missing.obj").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    let o = shardkit(&["slice", "builtin:nope"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("known:"));
+    let o = shardkit(&["slice", "builtin:cube", "--plane", "1,2,3"]);
+    assert_eq!(o.status.code(), Some(2));
+    let o = shardkit(&["slice", "builtin:cube", "--plane", "0,0,0,0,0,0"]);
+    assert_eq!(o.status.code(), Some(1));
+}

@@ -1,0 +1,85 @@
+//! Separating a mesh into its connected parts (thesis 3.5).
+//!
+//! Union-find over points (so seam vertices stay together), in O(n α(n)), instead of
+//! the thesis's all-pairs vertex comparison. Works on indices only, never coordinates.
+
+use crate::mesh::Mesh;
+
+/// Disjoint sets with path halving and union by size.
+pub(crate) struct UnionFind {
+    parent: Vec<u32>,
+    size: Vec<u32>,
+}
+
+impl UnionFind {
+    pub fn new(n: usize) -> UnionFind {
+        UnionFind {
+            parent: (0..n as u32).collect(),
+            size: vec![1; n],
+        }
+    }
+
+    #[inline]
+    pub fn find(&mut self, mut x: u32) -> u32 {
+        while self.parent[x as usize] != x {
+            let g = self.parent[self.parent[x as usize] as usize];
+            self.parent[x as usize] = g;
+            x = g;
+        }
+        x
+    }
+
+    #[inline]
+    pub fn union(&mut self, a: u32, b: u32) {
+        let (mut a, mut b) = (self.find(a), self.find(b));
+        if a == b {
+            return;
+        }
+        if self.size[a as usize] < self.size[b as usize] {
+            std::mem::swap(&mut a, &mut b);
+        }
+        self.parent[b as usize] = a;
+        self.size[a as usize] += self.size[b as usize];
+    }
+}
+
+/// For each triangle, the index of its connected component (components numbered by
+/// their first triangle), and the number of components. Triangles are connected when
+/// they share a point.
+pub fn triangle_components(mesh: &Mesh) -> (Vec<u32>, usize) {
+    let mut uf = UnionFind::new(mesh.point_count());
+    for t in &mesh.triangles {
+        let p = t.map(|v| mesh.points[v as usize]);
+        uf.union(p[0], p[1]);
+        uf.union(p[1], p[2]);
+    }
+    let mut label = vec![u32::MAX; mesh.point_count()];
+    let mut count = 0u32;
+    let comp = mesh
+        .triangles
+        .iter()
+        .map(|t| {
+            let r = uf.find(mesh.points[t[0] as usize]) as usize;
+            if label[r] == u32::MAX {
+                label[r] = count;
+                count += 1;
+            }
+            label[r]
+        })
+        .collect();
+    (comp, count as usize)
+}
+
+/// Splits a mesh into its connected parts, in the order of their first triangle.
+/// A connected mesh comes back as one part, unchanged.
+pub fn split_islands(mesh: &Mesh) -> Vec<Mesh> {
+    let (comp, count) = triangle_components(mesh);
+    if count <= 1 {
+        return vec![mesh.clone()];
+    }
+    let mut groups: Vec<Vec<u32>> = vec![Vec::new(); count];
+    for (t, &c) in comp.iter().enumerate() {
+        groups[c as usize].push(t as u32);
+    }
+    groups.iter().map(|g| mesh.extract(g)).collect()
+}

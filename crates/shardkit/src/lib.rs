@@ -1,0 +1,52 @@
+//! shardkit: real-time destruction of triangle meshes.
+//!
+//! Cut any closed triangle mesh by a plane into closed pieces whose cut faces (caps)
+//! are triangulated by a constrained Delaunay triangulation; separate the pieces'
+//! islands; compute their mass properties from the true volume. Every sign test is
+//! exact ([`Sign`] comes from one predicates module built on Shewchuk's arithmetic).
+//!
+//! ```
+//! use shardkit::{builtin, plane_split, split_islands, check_closed, volume, CutOptions, Plane};
+//!
+//! let torus = builtin::torus(1.0, 0.4, 48, 24);
+//! // Cut the torus through its hole: each side is a closed piece of two arcs.
+//! let plane = Plane::new([0.0, 0.0, 0.0], [1.0, 0.0, 0.0]).unwrap();
+//! let split = plane_split(&torus, &plane, &CutOptions::default()).unwrap();
+//! let below = split.below.unwrap();
+//! let above = split.above.unwrap();
+//! check_closed(&below).unwrap();
+//! check_closed(&above).unwrap();
+//! let total = volume(&below) + volume(&above);
+//! assert!((total - volume(&torus)).abs() < 1e-5 * volume(&torus));
+//! // Each half of a torus cut through its axis is one closed island (a C shape)...
+//! assert_eq!(split_islands(&below).len(), 1);
+//! ```
+//!
+//! See `ARCHITECTURE.md` in the repository for how the modules fit together.
+
+#![warn(missing_docs)]
+
+mod cdt;
+mod invariants;
+mod islands;
+mod mass_properties;
+mod mesh;
+mod plane;
+mod plane_split;
+mod predicates;
+mod repair;
+
+pub mod builtin;
+
+pub use cdt::{delaunay, triangulate_constrained, CdtError};
+pub use invariants::{
+    check_closed, check_degenerate, check_volume, inspect, is_degenerate, InvariantError,
+    MeshReport,
+};
+pub use islands::{split_islands, triangle_components};
+pub use mass_properties::{mass_properties, volume, MassProperties};
+pub use mesh::{Mesh, MeshBuffers, MeshError, INSIDE_MATERIAL};
+pub use plane::{Plane, PlaneError};
+pub use plane_split::{plane_split, CapOptions, CutError, CutOptions, Split};
+pub use predicates::Sign;
+pub use repair::{repair, RepairError, RepairOptions, RepairReport};

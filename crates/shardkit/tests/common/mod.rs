@@ -1,0 +1,175 @@
+//! Shared helpers for the integration tests: loading ../shared/meshes (skipping cleanly
+//! when absent), checking pieces, and a seeded RNG.
+#![allow(dead_code)]
+
+use shardkit::{
+    check_closed, check_degenerate, plane_split, volume, CutOptions, Mesh, MeshBuffers, Plane,
+};
+use std::path::PathBuf;
+
+/// The shared mesh folder: `$SHARDKIT_SHARED/meshes`, or `../shared/meshes` beside the
+/// checkout.
+pub fn shared_dir() -> Option<PathBuf> {
+    let dir = match std::env::var_os("SHARDKIT_SHARED") {
+        Some(d) => PathBuf::from(d).join("meshes"),
+        None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/meshes"),
+    };
+    dir.is_dir().then_some(dir)
+}
+
+/// Loads an OBJ from the shared folder, or prints why it is skipped and returns `None`.
+pub fn shared_mesh(name: &str) -> Option<Mesh> {
+    let Some(dir) = shared_dir() else {
+        eprintln!("SKIP: ../shared/meshes is absent; {name} not tested");
+        return None;
+    };
+    let path = dir.join(name);
+    if !path.is_file() {
+        eprintln!("SKIP: {} is absent", path.display());
+        return None;
+    }
+    Some(load_obj(&path))
+}
+
+/// Loads an OBJ with tobj, one material per object, splitting vertices at seams.
+pub fn load_obj(path: &std::path::Path) -> Mesh {
+    let (models, _) = tobj::load_obj(
+        path,
+        &tobj::LoadOptions {
+            single_index: true,
+            triangulate: true,
+            ..Default::default()
+        },
+    )
+    .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let all_uv = models.iter().all(|m| !m.mesh.texcoords.is_empty());
+    let all_n = models.iter().all(|m| !m.mesh.normals.is_empty());
+    let mut b = MeshBuffers {
+        normals: all_n.then(Vec::new),
+        uvs: all_uv.then(Vec::new),
+        materials: Some(Vec::new()),
+        ..Default::default()
+    };
+    for (k, m) in models.iter().enumerate() {
+        let base = b.positions.len() as u32;
+        let mm = &m.mesh;
+        b.positions
+            .extend(mm.positions.chunks_exact(3).map(|c| [c[0], c[1], c[2]]));
+        if let Some(n) = &mut b.normals {
+            n.extend(mm.normals.chunks_exact(3).map(|c| [c[0], c[1], c[2]]));
+        }
+        if let Some(t) = &mut b.uvs {
+            t.extend(mm.texcoords.chunks_exact(2).map(|c| [c[0], c[1]]));
+        }
+        b.indices.extend(mm.indices.iter().map(|i| i + base));
+        b.materials
+            .as_mut()
+            .unwrap()
+            .extend(std::iter::repeat_n(k as u32, mm.indices.len() / 3));
+    }
+    Mesh::from_buffers(b).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// The closed meshes of ../shared/meshes that the tests cut.
+pub const SHARED_CLOSED: &[&str] = &[
+    "armadillo.obj",
+    "bunny-reduced.obj",
+    "bunny-small.obj",
+    "bunny-medium.obj",
+    "bunny-large.obj",
+    "cube.obj",
+    "fandisk.obj",
+    "rocker-arm.obj",
+    "sphere.obj",
+    "spot-uv.obj",
+    "torus.obj",
+];
+
+/// A small, fast, seeded generator (SplitMix64), so tests are reproducible.
+pub struct Rng(pub u64);
+
+impl Rng {
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+    /// Uniform in [0, 1).
+    pub fn f64(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.f64()
+    }
+    /// A uniformly random unit vector.
+    pub fn unit(&mut self) -> [f64; 3] {
+        loop {
+            let v = [
+                self.range(-1.0, 1.0),
+                self.range(-1.0, 1.0),
+                self.range(-1.0, 1.0),
+            ];
+            let l = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            if l > 0.1 && l <= 1.0 {
+                return v.map(|c| c / l);
+            }
+        }
+    }
+}
+
+/// A plane through a random point of the mesh's bounds (shrunk a little) with a random
+/// normal.
+pub fn random_plane(mesh: &Mesh, rng: &mut Rng) -> Plane {
+    let (lo, hi) = mesh.bounds();
+    let o = [0, 1, 2].map(|k| {
+        let (a, b) = (lo[k] as f64, hi[k] as f64);
+        let m = (b - a) * 0.1;
+        rng.range(a + m, b - m)
+    });
+    Plane::new(o, rng.unit()).unwrap()
+}
+
+/// Cuts `mesh` by `plane` and checks every piece: closed, oriented, no degenerate
+/// triangles, volumes adding up (relative 1e-5). Returns the pieces.
+pub fn cut_and_check(mesh: &Mesh, plane: &Plane, what: &str) -> Vec<Mesh> {
+    let split = plane_split(mesh, plane, &CutOptions::default())
+        .unwrap_or_else(|e| panic!("{what}: cut failed: {e} (plane {plane:?})"));
+    let pieces: Vec<Mesh> = [split.below, split.above].into_iter().flatten().collect();
+    assert!(!pieces.is_empty(), "{what}: no pieces");
+    check_pieces(mesh, &pieces, what, plane);
+    pieces
+}
+
+pub fn check_pieces(mesh: &Mesh, pieces: &[Mesh], what: &str, plane: &Plane) {
+    let v0 = volume(mesh);
+    let mut total = 0.0;
+    for (i, p) in pieces.iter().enumerate() {
+        check_closed(p)
+            .unwrap_or_else(|e| panic!("{what}: piece {i} not closed: {e} (plane {plane:?})"));
+        check_degenerate(p).unwrap_or_else(|e| panic!("{what}: piece {i}: {e} (plane {plane:?})"));
+        // Re-weld by exact position: the topology must not change, so no two cut
+        // vertices that should meet differ in position (no crack), and no two points share
+        // a position.
+        let rewelded = Mesh::from_buffers(p.to_buffers()).unwrap();
+        assert_eq!(
+            rewelded.point_count(),
+            p.point_count(),
+            "{what}: piece {i}: point ids disagree with positions"
+        );
+        check_closed(&rewelded)
+            .unwrap_or_else(|e| panic!("{what}: piece {i} cracks when re-welded: {e}"));
+        let v = volume(p);
+        assert!(
+            v > 0.0,
+            "{what}: piece {i} has volume {v} (plane {plane:?})"
+        );
+        total += v;
+    }
+    let rel = (total - v0).abs() / v0.abs();
+    assert!(
+        rel <= 1e-5,
+        "{what}: volume {total} vs {v0} (rel {rel:e}) (plane {plane:?})"
+    );
+}

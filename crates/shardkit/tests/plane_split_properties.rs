@@ -1,0 +1,141 @@
+//! Property tests of the plane cut: for many random planes, on the built-in meshes and on
+//! every closed mesh of ../shared/meshes, every piece is closed, oriented and free of
+//! degenerate triangles, and the pieces' volumes add up to the input's (relative 1e-5);
+//! also with the input scaled by 1e-6 and by 1e6.
+
+mod common;
+
+use common::{cut_and_check, random_plane, shared_mesh, Rng, SHARED_CLOSED};
+use proptest::prelude::*;
+use shardkit::{builtin, check_closed, Mesh, Plane};
+use std::sync::OnceLock;
+
+fn builtins() -> &'static Vec<(String, Mesh)> {
+    static B: OnceLock<Vec<(String, Mesh)>> = OnceLock::new();
+    B.get_or_init(|| {
+        builtin::BUILTIN_NAMES
+            .iter()
+            .map(|n| (n.to_string(), builtin::builtin(n).unwrap()))
+            .collect()
+    })
+}
+
+fn scaled(s: f32) -> Vec<(String, Mesh)> {
+    builtins()
+        .iter()
+        .map(|(n, m)| {
+            (
+                format!("{n}×{s:e}"),
+                m.map_positions(|p| p.map(|c| c * s)).unwrap(),
+            )
+        })
+        .collect()
+}
+
+fn scaled_builtins(big: bool) -> &'static Vec<(String, Mesh)> {
+    static SMALL: OnceLock<Vec<(String, Mesh)>> = OnceLock::new();
+    static BIG: OnceLock<Vec<(String, Mesh)>> = OnceLock::new();
+    if big {
+        BIG.get_or_init(|| scaled(1e6))
+    } else {
+        SMALL.get_or_init(|| scaled(1e-6))
+    }
+}
+
+fn check_all(meshes: &[(String, Mesh)], seed: u64) {
+    for (name, mesh) in meshes {
+        let mut rng = Rng(seed ^ name.len() as u64);
+        let plane = random_plane(mesh, &mut rng);
+        cut_and_check(mesh, &plane, name);
+    }
+}
+
+#[test]
+fn builtin_meshes_are_closed() {
+    for (name, m) in builtins() {
+        check_closed(m).unwrap_or_else(|e| panic!("{name}: {e}"));
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 1500, failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn random_planes_on_builtin_meshes(seed in any::<u64>()) {
+        check_all(builtins(), seed);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn random_planes_on_builtins_scaled_1e_minus_6(seed in any::<u64>()) {
+        check_all(scaled_builtins(false), seed);
+    }
+
+    #[test]
+    fn random_planes_on_builtins_scaled_1e6(seed in any::<u64>()) {
+        check_all(scaled_builtins(true), seed);
+    }
+
+    /// Planes passing within a few ulps to a few thousand ulps of a vertex, where cut
+    /// vertices nearly coincide with existing ones.
+    #[test]
+    fn planes_grazing_vertices(seed in any::<u64>(), ulps in -4000i32..4000) {
+        let mut rng = Rng(seed);
+        for (name, mesh) in builtins() {
+            let v = (rng.next_u64() % mesh.vertex_count() as u64) as usize;
+            let p = mesh.positions()[v].map(|c| c as f64);
+            let n = rng.unit();
+            let scale = p.iter().fold(1e-30f64, |m, c| m.max(c.abs()));
+            let d = ulps as f64 * scale * f32::EPSILON as f64 / 8.0;
+            let o = [0, 1, 2].map(|k| p[k] + n[k] * d);
+            let plane = Plane::new(o, n).unwrap();
+            cut_and_check(mesh, &plane, name);
+        }
+    }
+
+    /// Planes through a mesh vertex, where the exact "on the plane" case is hit.
+    #[test]
+    fn planes_through_vertices(seed in any::<u64>()) {
+        let mut rng = Rng(seed);
+        for (name, mesh) in builtins() {
+            let v = (rng.next_u64() % mesh.vertex_count() as u64) as usize;
+            let o = mesh.positions()[v].map(|c| c as f64);
+            let plane = Plane::new(o, rng.unit()).unwrap();
+            cut_and_check(mesh, &plane, name);
+        }
+    }
+}
+
+/// Every closed mesh of ../shared/meshes, cut by many random planes (fewer for the big
+/// ones), plus scaled copies.
+#[test]
+fn random_planes_on_shared_closed_meshes() {
+    for &name in SHARED_CLOSED {
+        let Some(mesh) = shared_mesh(name) else {
+            continue;
+        };
+        check_closed(&mesh).unwrap_or_else(|e| panic!("{name}: input not closed: {e}"));
+        let cases = match mesh.triangle_count() {
+            n if n > 100_000 => 12,
+            n if n > 30_000 => 40,
+            _ => 150,
+        };
+        let mut rng = Rng(0x5eed ^ name.len() as u64);
+        for _ in 0..cases {
+            let plane = random_plane(&mesh, &mut rng);
+            cut_and_check(&mesh, &plane, name);
+        }
+        if mesh.triangle_count() <= 30_000 {
+            for s in [1e-6f32, 1e6] {
+                let m = mesh.map_positions(|p| p.map(|c| c * s)).unwrap();
+                for _ in 0..20 {
+                    let plane = random_plane(&m, &mut rng);
+                    cut_and_check(&m, &plane, &format!("{name}×{s:e}"));
+                }
+            }
+        }
+    }
+}
