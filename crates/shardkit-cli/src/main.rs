@@ -117,6 +117,7 @@ fn report_json(r: &MeshReport) -> Value {
         "inconsistent_edges": r.inconsistent_edges,
         "degenerate_triangles": r.degenerate_triangles,
         "components": r.components,
+        "self_intersections": r.self_intersections,
         "volume": r.volume,
     })
 }
@@ -137,6 +138,12 @@ fn problems(r: &MeshReport) -> Vec<String> {
     }
     if r.degenerate_triangles > 0 {
         p.push(format!("{} degenerate triangles", r.degenerate_triangles));
+    }
+    if r.self_intersections > 0 {
+        p.push(format!(
+            "{} pairs of triangles pass through each other (cuts through there are refused)",
+            r.self_intersections
+        ));
     }
     if r.closed && r.volume <= 0.0 {
         p.push("faces point inward (negative volume)".into());

@@ -7,12 +7,12 @@
 //! Before divan's table, a summary prints medians and the shardkit/spade ratio.
 //! Meshes absent: the benchmark says so and measures only the built-in bunny.
 
-use shardkit::{
-    builtin, plane_split, triangulate_constrained, CutOptions, Mesh, Plane, INSIDE_MATERIAL,
-};
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use common::{cap_polygons, load_obj, shared_dir};
+use shardkit::{builtin, plane_split, triangulate_constrained, CutOptions, Mesh, Plane};
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
-use std::collections::HashMap;
-use std::path::PathBuf;
 use std::sync::OnceLock;
 use std::time::Instant;
 
@@ -31,72 +31,10 @@ struct Scene {
     cap: (Vec<[f64; 2]>, Vec<[u32; 2]>),
 }
 
-fn shared_dir() -> Option<PathBuf> {
-    let dir = match std::env::var_os("SHARDKIT_SHARED") {
-        Some(d) => PathBuf::from(d).join("meshes"),
-        None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/meshes"),
-    };
-    dir.is_dir().then_some(dir)
-}
-
-fn load(path: &std::path::Path) -> Option<Mesh> {
-    let (models, _) = tobj::load_obj(
-        path,
-        &tobj::LoadOptions {
-            single_index: true,
-            triangulate: true,
-            ..Default::default()
-        },
-    )
-    .ok()?;
-    let m = &models.first()?.mesh;
-    let pos = m
-        .positions
-        .chunks_exact(3)
-        .map(|c| [c[0], c[1], c[2]])
-        .collect();
-    let tris = m
-        .indices
-        .chunks_exact(3)
-        .map(|c| [c[0], c[1], c[2]])
-        .collect();
-    Mesh::from_triangles(pos, tris).ok()
-}
-
 fn centre_plane(m: &Mesh) -> Plane {
     let (lo, hi) = m.bounds();
     let c = [0, 1, 2].map(|k| (lo[k] as f64 + hi[k] as f64) * 0.5);
     Plane::new(c, [0.3, 1.0, 0.2]).expect("valid plane")
-}
-
-/// The cap polygons of the piece below the cut: the boundary of its inside triangles.
-fn cap_polygons(piece: &Mesh, plane: &Plane) -> (Vec<[f64; 2]>, Vec<[u32; 2]>) {
-    let mut directed: HashMap<(u32, u32), i32> = HashMap::new();
-    for (t, tri) in piece.triangles().iter().enumerate() {
-        if piece.materials()[t] != INSIDE_MATERIAL {
-            continue;
-        }
-        for k in 0..3 {
-            let (a, b) = (tri[k], tri[(k + 1) % 3]);
-            *directed.entry((a.min(b), a.max(b))).or_insert(0) += if a < b { 1 } else { -1 };
-        }
-    }
-    let mut local: HashMap<u32, u32> = HashMap::new();
-    let mut pts = Vec::new();
-    let mut edges = Vec::new();
-    let mut keys: Vec<_> = directed.into_iter().filter(|&(_, n)| n != 0).collect();
-    keys.sort();
-    for ((lo, hi), n) in keys {
-        let (a, b) = if n > 0 { (lo, hi) } else { (hi, lo) };
-        let mut id = |v: u32| {
-            *local.entry(v).or_insert_with(|| {
-                pts.push(plane.project(piece.positions()[v as usize].map(|c| c as f64)));
-                (pts.len() - 1) as u32
-            })
-        };
-        edges.push([id(a), id(b)]);
-    }
-    (pts, edges)
 }
 
 fn scenes() -> &'static Vec<Scene> {
@@ -118,9 +56,11 @@ fn scenes() -> &'static Vec<Scene> {
         match shared_dir() {
             Some(dir) => {
                 for s in SIZES {
-                    match load(&dir.join(format!("{s}.obj"))) {
-                        Some(m) => add(s.to_string(), m),
-                        None => eprintln!("SKIP: {s}.obj absent or unreadable"),
+                    let path = dir.join(format!("{s}.obj"));
+                    if path.is_file() {
+                        add(s.to_string(), load_obj(&path));
+                    } else {
+                        eprintln!("SKIP: {} absent", path.display());
                     }
                 }
             }

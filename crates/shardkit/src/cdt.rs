@@ -64,7 +64,8 @@ pub enum CdtError {
         /// Index (into the constraint slice) of one of the two constraints that disagree.
         constraint: usize,
     },
-    /// More points than the `u32` triangle table can index (the limit is about 2.1 billion).
+    /// More points than the `u32` triangle table can index (the limit is 2^29 − 8, about
+    /// 536 million).
     TooManyPoints {
         /// The number of points given.
         count: usize,
@@ -218,11 +219,6 @@ const FREE: Con = Con {
 
 impl Con {
     #[inline]
-    fn is_set(self) -> bool {
-        self.fwd != NONE || self.rev != NONE
-    }
-
-    #[inline]
     fn any(self) -> u32 {
         if self.fwd != NONE {
             self.fwd
@@ -244,8 +240,9 @@ enum Loc {
 
 /// How a constraint leaves its current vertex.
 enum Start {
-    /// Along an existing edge to this vertex (the far end, or a vertex inside the constraint).
-    Edge(u32),
+    /// Along an existing edge to this vertex (the far end, or a vertex inside the
+    /// constraint), held as edge `i` of triangle `t` (in either direction): `(w, t, i)`.
+    Edge(u32, usize, usize),
     /// Across edge `e` of triangle `t`, whose first vertex is right of the constraint.
     Cross(usize, usize),
 }
@@ -255,34 +252,27 @@ enum Start {
 struct Tri {
     /// Vertices, counter-clockwise.
     v: [u32; 3],
-    /// `a[i]`: the triangle across the edge from `v[i]` to `v[(i + 1) % 3]`, or `NONE`.
+    /// `a[i]` names the twin of edge `i` (from `v[i]` to `v[(i + 1) % 3]`) as
+    /// `4 * triangle + edge index` (see `he`), or `NONE` on the super-triangle's boundary.
     a: [u32; 3],
 }
 
-/// The triangle table and the working buffers.
-///
-/// Vertex ids are positions in bin order; `0..n` are the points and `n`, `n + 1`, `n + 2` are
-/// the symbolic super-triangle vertices. Edge `i` of a triangle runs from `v[i]` to
-/// `v[(i + 1) % 3]`.
-struct Triangulator {
-    n: u32,
-    pts: Vec<[f64; 2]>,
-    /// Internal id → index in the input.
-    order: Vec<u32>,
-    /// Internal id → internal id of the vertex that represents it (itself unless a duplicate).
-    alias: Vec<u32>,
-    /// Internal id of a representative → lowest input index of its duplicate group.
-    canon: Vec<u32>,
-    tri: Vec<Tri>,
-    /// Constraint marks per half-edge; empty until `begin_constraints`.
-    con: Vec<[Con; 3]>,
-    /// One triangle containing each vertex; maintained from `begin_constraints` on.
-    vtri: Vec<u32>,
-    stack: Vec<u32>,
-    /// Edges crossing the constraint being inserted: `(x, y, triangle hint)`.
-    cross: VecDeque<(u32, u32, u32)>,
-    /// Edges made while removing the crossings: `(x, y, triangle hint)`.
-    fresh: Vec<(u32, u32, u32)>,
+/// The half-edge `i` of triangle `t`, as stored in `Tri::a`.
+#[inline]
+fn he(t: usize, i: usize) -> u32 {
+    ((t as u32) << 2) | i as u32
+}
+
+/// The triangle of a stored half-edge.
+#[inline]
+fn tri_of(h: u32) -> usize {
+    (h >> 2) as usize
+}
+
+/// The edge index of a stored half-edge.
+#[inline]
+fn edge_of(h: u32) -> usize {
+    (h & 3) as usize
 }
 
 /// `(i + 1) % 3` for `i < 3`, branch-free.
@@ -297,9 +287,9 @@ fn prev(i: usize) -> usize {
     i + 2 - 3 * ((i != 0) as usize)
 }
 
+/// Position of vertex `x` in a triangle, branch-free (these lookups are unpredictable).
 #[inline]
 fn slot(tri: [u32; 3], x: u32) -> Option<usize> {
-    // Branch-free: these lookups are unpredictable and sit on the hot paths.
     let i = ((tri[1] == x) as usize | (((tri[2] == x) as usize) << 1)).min(2);
     if tri[i] == x {
         Some(i)
@@ -308,19 +298,50 @@ fn slot(tri: [u32; 3], x: u32) -> Option<usize> {
     }
 }
 
+/// The triangle table and the working buffers.
+///
+/// Vertex ids are positions in bin order; `0..n` are the points and `n`, `n + 1`, `n + 2` are
+/// the symbolic super-triangle vertices.
+struct Triangulator {
+    n: u32,
+    pts: Vec<[f64; 2]>,
+    /// Internal id → index in the input.
+    order: Vec<u32>,
+    /// Internal id → internal id of the vertex that represents it (itself unless a duplicate).
+    alias: Vec<u32>,
+    /// Internal id of a representative → lowest input index of its duplicate group.
+    canon: Vec<u32>,
+    tri: Vec<Tri>,
+    /// Constraint ids per half-edge; empty until `begin_constraints`.
+    con: Vec<[Con; 3]>,
+    /// Bit `i` set: edge `i` of the triangle is (a piece of) a constraint. Mirrors `con`.
+    cmask: Vec<u8>,
+    /// Every constraint piece made, as `(from, to, triangle hint, constraint)`.
+    pieces: Vec<(u32, u32, u32, u32)>,
+    /// One triangle containing each vertex; maintained from `begin_constraints` on.
+    vtri: Vec<u32>,
+    stack: Vec<u32>,
+    /// Edges crossing the constraint being inserted: `(x, y, triangle hint)`.
+    cross: VecDeque<(u32, u32, u32)>,
+    /// Edges made while removing the crossings: `(x, y, triangle hint)`.
+    fresh: Vec<(u32, u32, u32)>,
+    /// A triangle that held the constraint piece last made by `remove_crossings`.
+    made: u32,
+}
+
 impl Triangulator {
     /// Validates, bin-sorts and inserts every point (Sloan 1987).
     fn new(points: &[[f64; 2]]) -> Result<Self, CdtError> {
         check_finite(points)?;
         let count = points.len();
-        if count > (u32::MAX / 2 - 8) as usize {
+        // 2n + 1 triangles, each naming its half-edges as 4 * triangle + edge in a u32.
+        if count > (1 << 29) - 8 {
             return Err(CdtError::TooManyPoints { count });
         }
         let n = count as u32;
         let order = bin_order(points);
         let pts: Vec<[f64; 2]> = order.iter().map(|&i| points[i as usize]).collect();
-        let cap = 2 * count + 1;
-        let mut tri = Vec::with_capacity(cap);
+        let mut tri = Vec::with_capacity(2 * count + 1);
         tri.push(Tri {
             v: [n, n + 1, n + 2],
             a: [NONE; 3],
@@ -333,10 +354,13 @@ impl Triangulator {
             alias: (0..n).collect(),
             tri,
             con: Vec::new(),
+            cmask: Vec::new(),
+            pieces: Vec::new(),
             vtri: Vec::new(),
             stack: Vec::with_capacity(64),
             cross: VecDeque::new(),
             fresh: Vec::new(),
+            made: NONE,
         };
         let mut last = 0usize;
         for p in 0..n {
@@ -375,11 +399,13 @@ impl Triangulator {
     /// Orientation of `c` relative to `a → b`, super vertices included.
     #[inline]
     fn orient(&self, a: u32, b: u32, c: u32) -> Sign {
-        let n = self.n;
-        if a.max(b).max(c) < n {
-            orient2d(self.p(a), self.p(b), self.p(c))
+        // Real points are exactly the ids below `pts.len()`; comparing the largest id with
+        // the length lets the compiler drop the bounds checks.
+        let pts = &self.pts[..];
+        if (a.max(b).max(c) as usize) < pts.len() {
+            orient2d(pts[a as usize], pts[b as usize], pts[c as usize])
         } else {
-            orient_symbolic(&self.pts, n, a, b, c)
+            orient_symbolic(pts, self.n, a, b, c)
         }
     }
 
@@ -387,30 +413,20 @@ impl Triangulator {
     /// circle through the counter-clockwise `a, b, c`), super vertices included.
     #[inline]
     fn in_circle(&self, a: u32, b: u32, c: u32, d: u32) -> Sign {
-        let n = self.n;
-        if a.max(b).max(c).max(d) < n {
-            incircle(self.p(a), self.p(b), self.p(c), self.p(d))
+        let pts = &self.pts[..];
+        if (a.max(b).max(c).max(d) as usize) < pts.len() {
+            let p = |i: u32| pts[i as usize];
+            incircle(p(a), p(b), p(c), p(d))
         } else {
-            in_circle_symbolic(&self.pts, n, [a, b, c, d])
+            in_circle_symbolic(pts, self.n, [a, b, c, d])
         }
     }
 
-    /// Index of the edge of `u` that faces `t`.
+    /// Points the stored half-edge `h` (if any) at `to`.
     #[inline]
-    fn edge_to(&self, u: usize, t: usize) -> usize {
-        let au = self.tri[u].a;
-        let t = t as u32;
-        ((au[1] == t) as usize + 2 * ((au[2] == t) as usize)).min(2)
-    }
-
-    #[inline]
-    fn relink(&mut self, x: u32, old: usize, new: usize) {
-        if x != NONE {
-            let ax = &mut self.tri[x as usize].a;
-            let (old, new) = (old as u32, new as u32);
-            for s in ax.iter_mut() {
-                *s = if *s == old { new } else { *s };
-            }
+    fn point(&mut self, h: u32, to: u32) {
+        if h != NONE {
+            self.tri[tri_of(h)].a[edge_of(h)] = to;
         }
     }
 
@@ -418,27 +434,28 @@ impl Triangulator {
     fn locate(&self, p: u32, start: usize) -> Result<Loc, CdtError> {
         let limit = 4 * self.tri.len() + 16;
         let mut t = start;
-        let mut from = NONE;
+        let mut skip = 3usize;
         let mut steps = 0usize;
         'walk: loop {
             steps += 1;
             if steps > limit {
                 return self.locate_brute(p);
             }
-            let tv = self.tri[t].v;
-            let ta = self.tri[t].a;
+            let Tri { v: tv, a: ta } = self.tri[t];
             let mut o = [Sign::Positive; 3];
             for i in 0..3 {
-                if from != NONE && ta[i] == from {
+                if i == skip {
+                    // The edge just crossed: `p` is strictly on this side of it.
                     continue;
                 }
                 let s = self.orient(tv[i], tv[next(i)], p);
                 if s == Sign::Negative {
-                    if ta[i] == NONE {
+                    let h = ta[i];
+                    if h == NONE {
                         return self.locate_brute(p);
                     }
-                    from = t as u32;
-                    t = ta[i] as usize;
+                    t = tri_of(h);
+                    skip = edge_of(h);
                     continue 'walk;
                 }
                 o[i] = s;
@@ -474,22 +491,18 @@ impl Triangulator {
             }
         }
         let zeros = o.iter().filter(|&&s| s == Sign::Zero).count();
+        let first = o.iter().position(|&s| s == Sign::Zero).unwrap_or(0);
         match zeros {
             0 => Loc::Inside(t),
-            1 => {
-                let i = o.iter().position(|&s| s == Sign::Zero).unwrap_or(0);
-                Loc::OnEdge(t, i)
-            }
+            1 => Loc::OnEdge(t, first),
             // Two zero edges meet at a vertex, which would be equal to `p`: not reachable
             // with exact predicates, kept total.
             _ => {
-                let i = o.iter().position(|&s| s == Sign::Zero).unwrap_or(0);
-                let j = if o[next(i)] == Sign::Zero {
-                    next(i)
+                let w = if o[next(first)] == Sign::Zero {
+                    tv[next(first)]
                 } else {
-                    prev(i)
+                    tv[first]
                 };
-                let w = if j == next(i) { tv[next(i)] } else { tv[i] };
                 Loc::Vertex(w)
             }
         }
@@ -497,58 +510,68 @@ impl Triangulator {
 
     /// Splits triangle `t` into three around `p`; all three go on the stack.
     fn split3(&mut self, t: usize, p: u32) {
-        let [x, y, z] = self.tri[t].v;
-        let [nxy, nyz, nzx] = self.tri[t].a;
+        let Tri {
+            v: [x, y, z],
+            a: [nxy, nyz, nzx],
+        } = self.tri[t];
         let t1 = self.tri.len();
         let t2 = t1 + 1;
-        self.tri[t].v = [p, x, y];
-        self.tri[t].a = [t2 as u32, nxy, t1 as u32];
+        self.tri[t] = Tri {
+            v: [p, x, y],
+            a: [he(t2, 2), nxy, he(t1, 0)],
+        };
         self.tri.push(Tri {
             v: [p, y, z],
-            a: [t as u32, nyz, t2 as u32],
+            a: [he(t, 2), nyz, he(t2, 0)],
         });
         self.tri.push(Tri {
             v: [p, z, x],
-            a: [t1 as u32, nzx, t as u32],
+            a: [he(t1, 2), nzx, he(t, 0)],
         });
-        self.relink(nyz, t, t1);
-        self.relink(nzx, t, t2);
-        self.stack.push(t as u32);
-        self.stack.push(t1 as u32);
-        self.stack.push(t2 as u32);
+        self.point(nxy, he(t, 1));
+        self.point(nyz, he(t1, 1));
+        self.point(nzx, he(t2, 1));
+        self.stack
+            .extend_from_slice(&[t as u32, t1 as u32, t2 as u32]);
     }
 
     /// Splits the two triangles of edge `i` of `t`, which `p` lies exactly on, into four.
     fn split4(&mut self, t: usize, i: usize, p: u32) {
-        let tv = self.tri[t].v;
-        let ta = self.tri[t].a;
-        let (x, y, z) = (tv[i], tv[next(i)], tv[prev(i)]);
-        let (nyz, nzx) = (ta[next(i)], ta[prev(i)]);
-        if ta[i] == NONE {
+        let Tri { v: tv, a: ta } = self.tri[t];
+        let h = ta[i];
+        if h == NONE {
             // Not reachable: only real–real edges can hold a point, and they are interior.
             self.split3(t, p);
             return;
         }
-        let u = ta[i] as usize;
-        let j = self.edge_to(u, t);
-        let w = self.tri[u].v[prev(j)];
-        let (nxw, nwy) = (self.tri[u].a[next(j)], self.tri[u].a[prev(j)]);
+        let (x, y, z) = (tv[i], tv[next(i)], tv[prev(i)]);
+        let (nyz, nzx) = (ta[next(i)], ta[prev(i)]);
+        let (u, j) = (tri_of(h), edge_of(h));
+        let Tri { v: uv, a: ua } = self.tri[u];
+        let w = uv[prev(j)];
+        let (nxw, nwy) = (ua[next(j)], ua[prev(j)]);
         let t2 = self.tri.len();
         let u2 = t2 + 1;
-        self.tri[t].v = [p, y, z];
-        self.tri[t].a = [u2 as u32, nyz, t2 as u32];
-        self.tri[u].v = [p, x, w];
-        self.tri[u].a = [t2 as u32, nxw, u2 as u32];
+        self.tri[t] = Tri {
+            v: [p, y, z],
+            a: [he(u2, 2), nyz, he(t2, 0)],
+        };
+        self.tri[u] = Tri {
+            v: [p, x, w],
+            a: [he(t2, 2), nxw, he(u2, 0)],
+        };
         self.tri.push(Tri {
             v: [p, z, x],
-            a: [t as u32, nzx, u as u32],
+            a: [he(t, 2), nzx, he(u, 0)],
         });
         self.tri.push(Tri {
             v: [p, w, y],
-            a: [u as u32, nwy, t as u32],
+            a: [he(u, 2), nwy, he(t, 0)],
         });
-        self.relink(nzx, t, t2);
-        self.relink(nwy, u, u2);
+        self.point(nyz, he(t, 1));
+        self.point(nzx, he(t2, 1));
+        self.point(nxw, he(u, 1));
+        self.point(nwy, he(u2, 1));
         self.stack
             .extend_from_slice(&[t as u32, t2 as u32, u as u32, u2 as u32]);
     }
@@ -558,13 +581,12 @@ impl Triangulator {
     fn legalize(&mut self) {
         while let Some(t) = self.stack.pop() {
             let t = t as usize;
-            let [p, x, y] = self.tri[t].v;
-            let u = self.tri[t].a[1];
-            if u == NONE {
+            let Tri { v: [p, x, y], a } = self.tri[t];
+            let h = a[1];
+            if h == NONE {
                 continue;
             }
-            let u = u as usize;
-            let d = self.tri[u].v[prev(self.edge_to(u, t))];
+            let d = self.tri[tri_of(h)].v[prev(edge_of(h))];
             if self.in_circle(p, x, y, d) == Sign::Positive {
                 let u = self.swap(t, 1);
                 self.stack.push(t as u32);
@@ -577,29 +599,37 @@ impl Triangulator {
     /// `t = (x0, x1, x2)` and the other triangle `(x1, x0, y)`, the result is `t = (x2, x0, y)`
     /// and `u = (x2, y, x1)`; returns `u`. Constraint marks and `vtri` follow when in use.
     fn swap(&mut self, t: usize, i: usize) -> usize {
-        let tv = self.tri[t].v;
-        let ta = self.tri[t].a;
-        let u = ta[i] as usize;
-        let j = self.edge_to(u, t);
-        let uv = self.tri[u].v;
-        let ua = self.tri[u].a;
+        let Tri { v: tv, a: ta } = self.tri[t];
+        let h = ta[i];
+        let (u, j) = (tri_of(h), edge_of(h));
+        let Tri { v: uv, a: ua } = self.tri[u];
         let (x0, x1, x2) = (tv[i], tv[next(i)], tv[prev(i)]);
         let y = uv[prev(j)];
         let n_x0y = ua[next(j)];
         let n_yx1 = ua[prev(j)];
         let n_x1x2 = ta[next(i)];
         let n_x2x0 = ta[prev(i)];
-        self.tri[t].v = [x2, x0, y];
-        self.tri[t].a = [n_x2x0, n_x0y, u as u32];
-        self.tri[u].v = [x2, y, x1];
-        self.tri[u].a = [t as u32, n_yx1, n_x1x2];
-        self.relink(n_x0y, u, t);
-        self.relink(n_x1x2, t, u);
+        self.tri[t] = Tri {
+            v: [x2, x0, y],
+            a: [n_x2x0, n_x0y, he(u, 0)],
+        };
+        self.tri[u] = Tri {
+            v: [x2, y, x1],
+            a: [he(t, 2), n_yx1, n_x1x2],
+        };
+        self.point(n_x2x0, he(t, 0));
+        self.point(n_x0y, he(t, 1));
+        self.point(n_yx1, he(u, 1));
+        self.point(n_x1x2, he(u, 2));
         if !self.con.is_empty() {
             let ct = self.con[t];
             let cu = self.con[u];
             self.con[t] = [ct[prev(i)], cu[next(j)], FREE];
             self.con[u] = [FREE, cu[prev(j)], ct[next(i)]];
+            let (mt, mu) = (self.cmask[t], self.cmask[u]);
+            let bit = |m: u8, k: usize| (m >> k) & 1;
+            self.cmask[t] = bit(mt, prev(i)) | (bit(mu, next(j)) << 1);
+            self.cmask[u] = (bit(mu, prev(j)) << 1) | (bit(mt, next(i)) << 2);
             // Only x0 (which left u) and x1 (which left t) can lose their triangle.
             self.vtri[x0 as usize] = t as u32;
             self.vtri[x1 as usize] = u as u32;
@@ -610,6 +640,7 @@ impl Triangulator {
     /// Prepares constraint marks and the vertex → triangle map.
     fn begin_constraints(&mut self) {
         self.con = vec![[FREE; 3]; self.tri.len()];
+        self.cmask = vec![0; self.tri.len()];
         self.vtri = vec![NONE; self.n as usize + 3];
         for (t, tr) in self.tri.iter().enumerate() {
             for &w in &tr.v {
@@ -634,21 +665,24 @@ impl Triangulator {
 
     /// A triangle and edge index holding the edge `x–y` in either direction.
     fn find_edge(&self, x: u32, y: u32) -> Option<(usize, usize)> {
-        let start = *self.vtri.get(x as usize)?;
+        let start = *self.vtri.get(x as usize)? as usize;
         let mut t = start;
+        let mut k = slot(self.tri.get(t)?.v, x)?;
         loop {
-            if t == NONE {
-                return None;
-            }
-            let tv = self.tri[t as usize].v;
-            let k = slot(tv, x)?;
+            let Tri { v: tv, a: ta } = self.tri[t];
             if tv[next(k)] == y {
-                return Some((t as usize, k));
+                return Some((t, k));
             }
             if tv[prev(k)] == y {
-                return Some((t as usize, prev(k)));
+                return Some((t, prev(k)));
             }
-            t = self.tri[t as usize].a[k];
+            // Across the edge x → v[k + 1]; x sits after that edge's twin.
+            let h = ta[k];
+            if h == NONE {
+                return None;
+            }
+            t = tri_of(h);
+            k = next(edge_of(h));
             if t == start {
                 return None;
             }
@@ -669,15 +703,18 @@ impl Triangulator {
                 return Err(fail);
             }
             match self.start_segment(cur, b).ok_or_else(|| fail.clone())? {
-                Start::Edge(w) => {
-                    self.mark(cur, w, k)?;
+                Start::Edge(w, t, i) => {
+                    self.mark(t, i, cur, k)?;
                     cur = w;
                 }
                 Start::Cross(t, e) => {
                     let end = self.collect_crossings(cur, b, t, e, k)?;
                     self.remove_crossings(cur, end, k)?;
                     self.restore_delaunay(cur, end, k)?;
-                    self.mark(cur, end, k)?;
+                    let (t, i) = self
+                        .find_edge_from(cur, end, self.made)
+                        .ok_or_else(|| fail.clone())?;
+                    self.mark(t, i, cur, k)?;
                     cur = end;
                 }
             }
@@ -688,46 +725,51 @@ impl Triangulator {
     /// Turns around `cur` to find how the segment `cur → b` leaves it.
     fn start_segment(&self, cur: u32, b: u32) -> Option<Start> {
         let n = self.n;
-        let start = *self.vtri.get(cur as usize)?;
-        let (pc, pb) = (self.p(cur), self.p(b));
+        let start = *self.vtri.get(cur as usize)? as usize;
+        let k0 = slot(self.tri.get(start)?.v, cur)?;
         // First look for the edge itself around the fan, comparing ids only.
-        let mut t = start;
+        let (mut t, mut k) = (start, k0);
         loop {
-            if t == NONE {
+            let Tri { v: tv, a: ta } = self.tri[t];
+            if tv[next(k)] == b {
+                return Some(Start::Edge(b, t, k));
+            }
+            if tv[prev(k)] == b {
+                return Some(Start::Edge(b, t, prev(k)));
+            }
+            let h = ta[k];
+            if h == NONE {
                 return None;
             }
-            let tv = self.tri[t as usize].v;
-            let k = slot(tv, cur)?;
-            if tv[next(k)] == b || tv[prev(k)] == b {
-                return Some(Start::Edge(b));
-            }
-            t = self.tri[t as usize].a[k];
+            (t, k) = (tri_of(h), next(edge_of(h)));
             if t == start {
                 break;
             }
         }
+        // Then find the wedge the segment leaves through. Turning clockwise, each
+        // triangle's second neighbour of `cur` is the previous one's first.
+        let (pc, pb) = (self.p(cur), self.p(b));
+        let (mut t, mut k) = (start, k0);
+        let mut o2 = self.orient(cur, b, self.tri[t].v[prev(k)]);
         loop {
-            if t == NONE {
-                return None;
-            }
-            let tv = self.tri[t as usize].v;
-            let k = slot(tv, cur)?;
+            let Tri { v: tv, a: ta } = self.tri[t];
             let (a1, a2) = (tv[next(k)], tv[prev(k)]);
-            if a1 == b || a2 == b {
-                return Some(Start::Edge(b));
-            }
             let o1 = self.orient(cur, b, a1);
-            let o2 = self.orient(cur, b, a2);
             if o1 == Sign::Zero && a1 < n && on_segment_interior(pc, pb, self.p(a1)) {
-                return Some(Start::Edge(a1));
+                return Some(Start::Edge(a1, t, k));
             }
             if o2 == Sign::Zero && a2 < n && on_segment_interior(pc, pb, self.p(a2)) {
-                return Some(Start::Edge(a2));
+                return Some(Start::Edge(a2, t, prev(k)));
             }
             if o1 == Sign::Negative && o2 == Sign::Positive {
-                return Some(Start::Cross(t as usize, next(k)));
+                return Some(Start::Cross(t, next(k)));
             }
-            t = self.tri[t as usize].a[k];
+            let h = ta[k];
+            if h == NONE {
+                return None;
+            }
+            (t, k) = (tri_of(h), next(edge_of(h)));
+            o2 = o1;
             if t == start {
                 return None;
             }
@@ -747,21 +789,19 @@ impl Triangulator {
         self.cross.clear();
         let limit = self.tri.len();
         for _ in 0..limit {
-            let c = self.con[t][e];
-            if c.is_set() {
+            if (self.cmask[t] >> e) & 1 != 0 {
                 return Err(CdtError::CrossingConstraints {
-                    first: c.any() as usize,
+                    first: self.con[t][e].any() as usize,
                     second: k as usize,
                 });
             }
-            let (r, l) = (self.tri[t].v[e], self.tri[t].v[next(e)]);
-            self.cross.push_back((r, l, t as u32));
-            let u = self.tri[t].a[e];
-            if u == NONE {
+            let Tri { v: tv, a: ta } = self.tri[t];
+            self.cross.push_back((tv[e], tv[next(e)], t as u32));
+            let h = ta[e];
+            if h == NONE {
                 break;
             }
-            let u = u as usize;
-            let j = self.edge_to(u, t);
+            let (u, j) = (tri_of(h), edge_of(h));
             let c = self.tri[u].v[prev(j)];
             if c == b {
                 return Ok(b);
@@ -785,18 +825,18 @@ impl Triangulator {
             constraint: k as usize,
         };
         self.fresh.clear();
+        self.made = NONE;
         let mut stall = 0usize;
         while let Some((r, l, hint)) = self.cross.pop_front() {
             let (t, i) = self
                 .find_edge_from(r, l, hint)
                 .ok_or_else(|| fail.clone())?;
-            let tv = self.tri[t].v;
-            let u = self.tri[t].a[i];
-            if u == NONE {
+            let Tri { v: tv, a: ta } = self.tri[t];
+            let h = ta[i];
+            if h == NONE {
                 return Err(fail);
             }
-            let u = u as usize;
-            let y = self.tri[u].v[prev(self.edge_to(u, t))];
+            let y = self.tri[tri_of(h)].v[prev(edge_of(h))];
             let (x0, x1, x2) = (tv[i], tv[next(i)], tv[prev(i)]);
             // x2 and y are on opposite sides of x0–x1 already, so the quadrilateral is
             // strictly convex iff x0 and x1 are strictly on opposite sides of x2–y.
@@ -812,12 +852,14 @@ impl Triangulator {
             self.swap(t, i);
             // The crossed region meets the constraint's line exactly in the constraint, so
             // the new diagonal crosses it iff its ends are strictly on opposite sides.
-            let touches = (x2 == cur) | (x2 == end) | (y == cur) | (y == end);
-            if !touches && strictly_apart(self, cur, end, x2, y) {
+            let (at_cur, at_end) = ((x2 == cur) | (y == cur), (x2 == end) | (y == end));
+            if at_cur & at_end {
+                self.made = t as u32;
+            } else if !(at_cur | at_end) && strictly_apart(self, cur, end, x2, y) {
                 self.cross.push_back((x2, y, t as u32));
-            } else {
-                self.fresh.push((x2, y, t as u32));
+                continue;
             }
+            self.fresh.push((x2, y, t as u32));
         }
         Ok(())
     }
@@ -839,16 +881,12 @@ impl Triangulator {
                 let (t, i) = self
                     .find_edge_from(x, y, hint)
                     .ok_or_else(|| fail.clone())?;
-                if self.con[t][i].is_set() {
+                let Tri { v: tv, a: ta } = self.tri[t];
+                let h = ta[i];
+                if h == NONE || (self.cmask[t] >> i) & 1 != 0 {
                     continue;
                 }
-                let u = self.tri[t].a[i];
-                if u == NONE {
-                    continue;
-                }
-                let u = u as usize;
-                let tv = self.tri[t].v;
-                let d = self.tri[u].v[prev(self.edge_to(u, t))];
+                let d = self.tri[tri_of(h)].v[prev(edge_of(h))];
                 if self.in_circle(tv[0], tv[1], tv[2], d) == Sign::Positive {
                     self.swap(t, i);
                     self.fresh[q] = (tv[prev(i)], d, t as u32);
@@ -864,18 +902,16 @@ impl Triangulator {
         Err(fail)
     }
 
-    /// Marks the existing edge `x → y` as (a piece of) constraint `k`.
-    fn mark(&mut self, x: u32, y: u32, k: u32) -> Result<(), CdtError> {
-        let fail = CdtError::RecoveryFailed {
-            constraint: k as usize,
-        };
-        let (t, i) = self.find_edge(x, y).ok_or_else(|| fail.clone())?;
-        let u = self.tri[t].a[i];
-        if u == NONE {
-            return Err(fail);
+    /// Marks edge `i` of triangle `t`, which joins `x` to another vertex in either direction,
+    /// as (a piece of) constraint `k` running away from `x`.
+    fn mark(&mut self, t: usize, i: usize, x: u32, k: u32) -> Result<(), CdtError> {
+        let h = self.tri[t].a[i];
+        if h == NONE {
+            return Err(CdtError::RecoveryFailed {
+                constraint: k as usize,
+            });
         }
-        let u = u as usize;
-        let j = self.edge_to(u, t);
+        let (u, j) = (tri_of(h), edge_of(h));
         let ((ft, fi), (rt, ri)) = if self.tri[t].v[i] == x {
             ((t, i), (u, j))
         } else {
@@ -887,76 +923,85 @@ impl Triangulator {
         if self.con[rt][ri].rev == NONE {
             self.con[rt][ri].rev = k;
         }
+        self.cmask[t] |= 1 << i;
+        self.cmask[u] |= 1 << j;
+        let to = self.tri[ft].v[next(fi)];
+        self.pieces.push((x, to, t as u32, k));
         Ok(())
     }
 
-    /// The side that triangle `t`'s own constraint edges put it on: `Ok(None)` if it has
-    /// none, `Ok(Some((label, constraint)))`, or an error if two of them disagree.
-    #[inline]
-    fn own_side(&self, t: usize) -> Result<Option<(u8, u32)>, CdtError> {
-        let mut side: Option<(u8, u32)> = None;
-        for c in self.con[t] {
-            let s = if c.fwd != NONE {
-                (INSIDE, c.fwd)
-            } else if c.rev != NONE {
-                (OUTSIDE, c.rev)
-            } else {
-                continue;
-            };
-            match side {
-                None => side = Some(s),
-                Some((l, _)) if l != s.0 => {
-                    return Err(CdtError::InconsistentConstraints {
-                        constraint: s.1 as usize,
-                    })
-                }
-                Some(_) => {}
-            }
-        }
-        Ok(side)
-    }
-
-    /// Flood fill from both sides of every constraint (never across one), then the inside
-    /// triangles without a super vertex. Each component is labelled from the first triangle
-    /// met that has a constraint edge; every other such triangle in it must agree.
+    /// Flood fill from both sides of every constraint piece (left: inside; right: outside,
+    /// unless a constraint runs the other way too), never across a constraint, then the
+    /// inside triangles without a super vertex.
     fn region(&self) -> Result<Vec<[u32; 3]>, CdtError> {
         let nt = self.tri.len();
         let mut label = vec![0u8; nt];
-        let mut stack: Vec<u32> = Vec::new();
-        for t0 in 0..nt {
-            if label[t0] != 0 {
-                continue;
+        let mut src = vec![NONE; nt];
+        // Every triangle is pushed at most once (when first labelled), and a slot is written
+        // only after a pop, so `nt` slots suffice; one more keeps that obviously in bounds.
+        let mut stack = vec![0u32; nt + 1];
+        let mut top = 0usize;
+        let mut seed = |t: usize, lab: u8, id: u32, top: &mut usize| -> Result<(), CdtError> {
+            if label[t] == 0 {
+                label[t] = lab;
+                src[t] = id;
+                stack[*top] = t as u32;
+                *top += 1;
+                Ok(())
+            } else if label[t] != lab {
+                Err(CdtError::InconsistentConstraints {
+                    constraint: id as usize,
+                })
+            } else {
+                Ok(())
             }
-            let Some((lab, id)) = self.own_side(t0)? else {
-                continue;
+        };
+        for &(x, y, hint, k) in &self.pieces {
+            let fail = CdtError::RecoveryFailed {
+                constraint: k as usize,
             };
-            label[t0] = lab;
-            stack.push(t0 as u32);
-            while let Some(t) = stack.pop() {
-                let t = t as usize;
-                let (tri, con) = (self.tri[t], self.con[t]);
-                for i in 0..3 {
-                    let u = tri.a[i];
-                    if con[i].is_set() || u == NONE {
-                        continue;
-                    }
-                    let u = u as usize;
-                    if label[u] == 0 {
-                        if let Some((l, other)) = self.own_side(u)? {
-                            if l != lab {
-                                return Err(CdtError::InconsistentConstraints {
-                                    constraint: other as usize,
-                                });
-                            }
-                        }
-                        label[u] = lab;
-                        stack.push(u as u32);
-                    } else if label[u] != lab {
-                        return Err(CdtError::InconsistentConstraints {
-                            constraint: id as usize,
-                        });
-                    }
+            let (t, i) = self
+                .find_edge_from(x, y, hint)
+                .ok_or_else(|| fail.clone())?;
+            let h = self.tri[t].a[i];
+            if h == NONE {
+                return Err(fail);
+            }
+            let (u, j) = (tri_of(h), edge_of(h));
+            // `lt` holds the piece as x → y (on its left), `rt` as y → x.
+            let (lt, (rt, ri)) = if self.tri[t].v[i] == x {
+                (t, (u, j))
+            } else {
+                (u, (t, i))
+            };
+            seed(lt, INSIDE, k, &mut top)?;
+            if self.con[rt][ri].fwd == NONE {
+                seed(rt, OUTSIDE, k, &mut top)?;
+            }
+        }
+        while top > 0 {
+            top -= 1;
+            let t = stack[top] as usize;
+            let (lab, id, mask, a) = (label[t], src[t], self.cmask[t], self.tri[t].a);
+            let mut clash = false;
+            for (i, &h) in a.iter().enumerate() {
+                if (mask >> i) & 1 != 0 || h == NONE {
+                    continue;
                 }
+                // Branch-free push: the test is a coin toss in a flood fill.
+                let u = tri_of(h);
+                let seen = label[u];
+                clash |= (seen != 0) & (seen != lab);
+                let new = seen == 0;
+                label[u] = lab;
+                src[u] = if new { id } else { src[u] };
+                stack[top] = u as u32;
+                top += new as usize;
+            }
+            if clash {
+                return Err(CdtError::InconsistentConstraints {
+                    constraint: id as usize,
+                });
             }
         }
         let n = self.n;
@@ -1002,7 +1047,7 @@ fn bin_order(points: &[[f64; 2]]) -> Vec<u32> {
         // `as usize` saturates (NaN → 0), and `min` keeps the top edge in the last bin.
         let j = ((((p[0] - x0) * scale) * ndf) as usize).min(nd - 1);
         let i = ((((p[1] - y0) * scale) * ndf) as usize).min(nd - 1);
-        let b = if i % 2 == 0 {
+        let b = if i & 1 == 0 {
             i * nd + j
         } else {
             (i + 1) * nd - 1 - j
@@ -1893,6 +1938,109 @@ mod tests {
             // The region is the part of the hull reachable from the segments: spade agrees.
             assert_eq!(tris.len(), spade_region_count(&pts, &pcs));
         }
+    }
+
+    /// A star-shaped loop snapped to the integer grid (many collinear and cocircular
+    /// points, some duplicates); `None` when snapping broke its star shape.
+    fn snapped_star(
+        rng: &mut Rng,
+        points: &mut Vec<[f64; 2]>,
+        cons: &mut Vec<[u32; 2]>,
+        n: usize,
+        (r0, r1): (f64, f64),
+        ccw: bool,
+    ) -> Option<()> {
+        let mut p = Vec::new();
+        for k in 0..n {
+            let th = std::f64::consts::TAU * (k as f64 + 0.5 * rng.f()) / n as f64;
+            let r = rng.range(r0, r1);
+            p.push([(r * th.cos()).round(), (r * th.sin()).round()]);
+        }
+        p.dedup();
+        if p.len() > 1 && p[0] == p[p.len() - 1] {
+            p.pop();
+        }
+        let m = p.len();
+        let ok =
+            m >= 3 && (0..m).all(|k| orient2d([0.0, 0.0], p[k], p[(k + 1) % m]) == Sign::Positive);
+        if !ok {
+            return None;
+        }
+        if !ccw {
+            p.reverse();
+        }
+        let base = points.len() as u32;
+        points.extend(p);
+        for k in 0..m as u32 {
+            cons.push([base + k, base + (k + 1) % m as u32]);
+        }
+        Some(())
+    }
+
+    #[test]
+    fn snapped_grid_polygons_match_spade() {
+        let mut done = 0;
+        for seed in 0..60u64 {
+            let mut rng = Rng::new(900 + seed);
+            let mut pts = Vec::new();
+            let mut cons = Vec::new();
+            let n = 8 + rng.below(120);
+            if snapped_star(&mut rng, &mut pts, &mut cons, n, (14.0, 30.0), true).is_none() {
+                continue;
+            }
+            let m = 4 + rng.below(30);
+            if snapped_star(&mut rng, &mut pts, &mut cons, m, (3.0, 9.0), false).is_none() {
+                continue;
+            }
+            for _ in 0..rng.below(150) {
+                pts.push([rng.below(61) as f64 - 30.0, rng.below(61) as f64 - 30.0]);
+            }
+            let tris = check_cdt(&pts, &cons);
+            assert_rel(total_area(&pts, &tris), shoelace(&pts, &cons), 1e-12);
+            done += 1;
+        }
+        assert!(done > 20, "only {done} valid cases");
+    }
+
+    #[test]
+    fn nearly_collinear_cap_sides_match_spade() {
+        // A cap-like loop: a rectangle whose sides carry many points that are a few ulps off
+        // the straight line, inwards and outwards, plus a hole of the same kind.
+        let mut rng = Rng::new(77);
+        let mut side_loop = |pts: &mut Vec<[f64; 2]>, cons: &mut Vec<[u32; 2]>, h: f64, ccw| {
+            let corners = [[-h, -h * 0.6], [h, -h * 0.6], [h, h * 0.6], [-h, h * 0.6]];
+            let mut lp = Vec::new();
+            for s in 0..4 {
+                let (a, b) = (corners[s], corners[(s + 1) % 4]);
+                let m = 30 + rng.below(40);
+                for k in 0..m {
+                    let f = k as f64 / m as f64;
+                    let mut q = [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])];
+                    if k > 0 {
+                        let ulps = rng.below(7) as f64 - 3.0;
+                        q[(s + 1) % 2] += ulps * f64::EPSILON * h;
+                    }
+                    lp.push(q);
+                }
+            }
+            if !ccw {
+                lp.reverse();
+            }
+            let base = pts.len() as u32;
+            let n = lp.len() as u32;
+            pts.extend(lp);
+            for k in 0..n {
+                cons.push([base + k, base + (k + 1) % n]);
+            }
+        };
+        let mut pts = Vec::new();
+        let mut cons = Vec::new();
+        side_loop(&mut pts, &mut cons, 1.0, true);
+        side_loop(&mut pts, &mut cons, 0.3, false);
+        let tris = check_cdt(&pts, &cons);
+        assert_eq!(tris.len(), pts.len() + 2 - 2);
+        assert_rel(total_area(&pts, &tris), shoelace(&pts, &cons), 1e-12);
+        check_delaunay(&pts);
     }
 
     #[test]

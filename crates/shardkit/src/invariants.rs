@@ -42,6 +42,13 @@ pub enum InvariantError {
         /// The triangle.
         triangle: usize,
     },
+    /// Two triangles that share no point pass through each other.
+    SelfIntersection {
+        /// The first triangle.
+        first: usize,
+        /// The second triangle.
+        second: usize,
+    },
     /// The pieces' volumes do not add up to the expected volume.
     VolumeMismatch {
         /// The expected volume.
@@ -69,6 +76,9 @@ impl fmt::Display for InvariantError {
             ),
             InvariantError::DegenerateTriangle { triangle } => {
                 write!(f, "triangle {triangle} has zero area")
+            }
+            InvariantError::SelfIntersection { first, second } => {
+                write!(f, "triangles {first} and {second} pass through each other")
             }
             InvariantError::VolumeMismatch { expected, found } => {
                 write!(
@@ -149,6 +159,18 @@ pub fn check_degenerate(mesh: &Mesh) -> Result<(), InvariantError> {
     }
 }
 
+/// Checks that no two triangles that share no point pass through each other (exact;
+/// see [`self_intersections`](crate::self_intersections)).
+pub fn check_self_intersections(mesh: &Mesh) -> Result<(), InvariantError> {
+    match crate::self_intersections::self_intersections(mesh, 1).first() {
+        Some(&[a, b]) => Err(InvariantError::SelfIntersection {
+            first: a as usize,
+            second: b as usize,
+        }),
+        None => Ok(()),
+    }
+}
+
 /// Checks that the pieces' volumes add up to `expected` within `rel_tol` (relative).
 pub fn check_volume(pieces: &[Mesh], expected: f64, rel_tol: f64) -> Result<(), InvariantError> {
     let found: f64 = pieces.iter().map(volume).sum();
@@ -178,6 +200,8 @@ pub struct MeshReport {
     pub degenerate_triangles: usize,
     /// Connected components.
     pub components: usize,
+    /// Pairs of triangles that pass through each other (counted up to 1,000).
+    pub self_intersections: usize,
     /// Signed volume (meaningful when closed and oriented).
     pub volume: f64,
     /// No boundary and no non-manifold edge.
@@ -211,6 +235,7 @@ pub fn inspect(mesh: &Mesh) -> MeshReport {
         inconsistent_edges: inconsistent,
         degenerate_triangles: degenerate,
         components: triangle_components(mesh).1,
+        self_intersections: crate::self_intersections::self_intersections(mesh, 1000).len(),
         volume: v,
         closed,
         oriented: inconsistent == 0 && (!closed || v > 0.0),

@@ -35,13 +35,14 @@ mod plane;
 mod plane_split;
 mod predicates;
 mod repair;
+mod self_intersections;
 
 pub mod builtin;
 
 pub use cdt::{delaunay, triangulate_constrained, CdtError};
 pub use invariants::{
-    check_closed, check_degenerate, check_volume, inspect, is_degenerate, InvariantError,
-    MeshReport,
+    check_closed, check_degenerate, check_self_intersections, check_volume, inspect, is_degenerate,
+    InvariantError, MeshReport,
 };
 pub use islands::{split_islands, triangle_components};
 pub use mass_properties::{mass_properties, volume, MassProperties};
@@ -50,3 +51,4 @@ pub use plane::{Plane, PlaneError};
 pub use plane_split::{plane_split, CapOptions, CutError, CutOptions, Split};
 pub use predicates::Sign;
 pub use repair::{repair, RepairError, RepairOptions, RepairReport};
+pub use self_intersections::self_intersections;

@@ -85,6 +85,13 @@ pub enum CutError {
         /// One end of the edge (a point id as in `OpenBoundary`).
         point: u32,
     },
+    /// The cut's boundary loops cross or overlap near `near`: the mesh passes through
+    /// itself there (see [`crate::check_self_intersections`]), so its inside is not
+    /// defined and no closed pieces exist. A slightly different plane may avoid it.
+    SelfIntersecting {
+        /// A point on the plane where the loops cross.
+        near: [f64; 3],
+    },
     /// Two cap points coincide in the plane, so the cap would leave a crack there.
     DegenerateCap {
         /// The point left out (a point id as in `OpenBoundary`).
@@ -105,6 +112,10 @@ impl fmt::Display for CutError {
             CutError::NonManifold { point } => write!(
                 f,
                 "the cut meets a non-manifold or inconsistently oriented edge at point {point}"
+            ),
+            CutError::SelfIntersecting { near } => write!(
+                f,
+                "the mesh passes through itself where the cut crosses it, near {near:?}"
             ),
             CutError::DegenerateCap { point } => {
                 write!(f, "cap point {point} coincides with another in the plane")
@@ -440,8 +451,8 @@ fn assign_whole(
     above: &mut Side,
     crossing: &mut Vec<u32>,
 ) {
-    below.whole.reserve(mesh.triangles.len() / 2);
-    above.whole.reserve(mesh.triangles.len() / 2);
+    below.whole.reserve(mesh.triangles.len());
+    above.whole.reserve(mesh.triangles.len());
     for (t, &tri) in mesh.triangles.iter().enumerate() {
         let s = tri.map(|v| vs[v as usize]);
         let mask = side_bit(s[0]) | side_bit(s[1]) | side_bit(s[2]);
@@ -774,7 +785,34 @@ fn triangulate_cap(
         .iter()
         .map(|&g| plane.project(to64(point_pos(g))))
         .collect();
-    let tris = cdt::triangulate_constrained(&pts, &local)?;
+    let at = |segs: &[usize]| {
+        let mut c = [0.0; 3];
+        let mut n = 0.0;
+        for &i in segs {
+            for &v in &local[i] {
+                let p = point_pos(ids[v as usize]);
+                for k in 0..3 {
+                    c[k] += p[k] as f64;
+                }
+                n += 1.0;
+            }
+        }
+        c.map(|x| x / n)
+    };
+    let tris = match cdt::triangulate_constrained(&pts, &local) {
+        Ok(t) => t,
+        Err(CdtError::CrossingConstraints { first, second }) => {
+            return Err(CutError::SelfIntersecting {
+                near: at(&[first, second]),
+            })
+        }
+        Err(CdtError::InconsistentConstraints { constraint }) => {
+            return Err(CutError::SelfIntersecting {
+                near: at(&[constraint]),
+            })
+        }
+        Err(e) => return Err(e.into()),
+    };
     // A point that the triangulation merged away would leave a crack.
     let mut used = vec![false; ids.len()];
     for t in &tris {

@@ -5,9 +5,12 @@
 
 mod common;
 
-use common::{cut_and_check, random_plane, shared_mesh, Rng, SHARED_CLOSED};
+use common::{
+    cut_and_check, cut_and_check_allowing_self_intersection, random_plane, shared_mesh, Rng,
+    SHARED_CLOSED,
+};
 use proptest::prelude::*;
-use shardkit::{builtin, check_closed, Mesh, Plane};
+use shardkit::{builtin, check_closed, self_intersections, Mesh, Plane};
 use std::sync::OnceLock;
 
 fn builtins() -> &'static Vec<(String, Mesh)> {
@@ -110,7 +113,9 @@ proptest! {
 }
 
 /// Every closed mesh of ../shared/meshes, cut by many random planes (fewer for the big
-/// ones), plus scaled copies.
+/// ones), plus scaled copies. Three of the thesis bunnies pass through themselves at
+/// their hand-filled bottom triangle (see `shared_bunnies_self_intersect`): a cut through
+/// there may be refused with `SelfIntersecting`, but only there, and rarely.
 #[test]
 fn random_planes_on_shared_closed_meshes() {
     for &name in SHARED_CLOSED {
@@ -118,24 +123,63 @@ fn random_planes_on_shared_closed_meshes() {
             continue;
         };
         check_closed(&mesh).unwrap_or_else(|e| panic!("{name}: input not closed: {e}"));
+        let pairs = self_intersections(&mesh, 1000);
         let cases = match mesh.triangle_count() {
-            n if n > 100_000 => 12,
-            n if n > 30_000 => 40,
-            _ => 150,
+            n if n > 100_000 => 24,
+            n if n > 30_000 => 100,
+            _ => 300,
         };
         let mut rng = Rng(0x5eed ^ name.len() as u64);
+        let mut refused = 0;
         for _ in 0..cases {
             let plane = random_plane(&mesh, &mut rng);
-            cut_and_check(&mesh, &plane, name);
+            if !cut_and_check_allowing_self_intersection(&mesh, &plane, name, &pairs) {
+                refused += 1;
+            }
         }
+        assert!(
+            refused * 20 <= cases,
+            "{name}: {refused} of {cases} cuts refused"
+        );
         if mesh.triangle_count() <= 30_000 {
             for s in [1e-6f32, 1e6] {
                 let m = mesh.map_positions(|p| p.map(|c| c * s)).unwrap();
-                for _ in 0..20 {
+                for _ in 0..30 {
                     let plane = random_plane(&m, &mut rng);
-                    cut_and_check(&m, &plane, &format!("{name}×{s:e}"));
+                    cut_and_check_allowing_self_intersection(
+                        &m,
+                        &plane,
+                        &format!("{name}×{s:e}"),
+                        &pairs,
+                    );
                 }
             }
         }
+    }
+}
+
+/// A fact about the shared data that the tests above rely on: the thesis bunnies
+/// (except Reduced) have a hand-filled last triangle that passes through the surface.
+#[test]
+fn shared_bunnies_self_intersect() {
+    for name in ["bunny-small.obj", "bunny-medium.obj"] {
+        let Some(mesh) = shared_mesh(name) else {
+            continue;
+        };
+        let pairs = self_intersections(&mesh, 100);
+        let last = mesh.triangle_count() as u32 - 1;
+        assert!(pairs.iter().any(|p| p[1] == last), "{name}: {pairs:?}");
+    }
+    for name in ["bunny-reduced.obj", "armadillo.obj", "torus.obj"] {
+        let Some(mesh) = shared_mesh(name) else {
+            continue;
+        };
+        assert!(self_intersections(&mesh, 10).is_empty(), "{name}");
+    }
+    for name in builtin::BUILTIN_NAMES {
+        assert!(
+            self_intersections(&builtin::builtin(name).unwrap(), 10).is_empty(),
+            "{name}"
+        );
     }
 }

@@ -4,7 +4,9 @@
 
 use shardkit::{
     check_closed, check_degenerate, plane_split, volume, CutOptions, Mesh, MeshBuffers, Plane,
+    INSIDE_MATERIAL,
 };
+use std::collections::HashMap;
 use std::path::PathBuf;
 
 /// The shared mesh folder: `$SHARDKIT_SHARED/meshes`, or `../shared/meshes` beside the
@@ -142,6 +144,38 @@ pub fn cut_and_check(mesh: &Mesh, plane: &Plane, what: &str) -> Vec<Mesh> {
     pieces
 }
 
+/// Like [`cut_and_check`], but a mesh that passes through itself may refuse the cut with
+/// `CutError::SelfIntersecting`: accepted only where one of the mesh's intersecting
+/// triangle pairs (`pairs`, from `self_intersections`) lies within 1% of the mesh's size
+/// of the reported point. Returns whether the cut was made.
+pub fn cut_and_check_allowing_self_intersection(
+    mesh: &Mesh,
+    plane: &Plane,
+    what: &str,
+    pairs: &[[u32; 2]],
+) -> bool {
+    match plane_split(mesh, plane, &CutOptions::default()) {
+        Ok(split) => {
+            let pieces: Vec<Mesh> = [split.below, split.above].into_iter().flatten().collect();
+            check_pieces(mesh, &pieces, what, plane);
+            true
+        }
+        Err(shardkit::CutError::SelfIntersecting { near }) => {
+            let (lo, hi) = mesh.bounds();
+            let size = (0..3).map(|k| (hi[k] - lo[k]) as f64).fold(0.0, f64::max);
+            let close = pairs.iter().flatten().any(|&t| {
+                mesh.triangles()[t as usize].iter().any(|&v| {
+                    let p = mesh.positions()[v as usize];
+                    (0..3).all(|k| (p[k] as f64 - near[k]).abs() <= 0.01 * size)
+                })
+            });
+            assert!(close, "{what}: SelfIntersecting at {near:?}, but no intersecting triangles there (plane {plane:?})");
+            false
+        }
+        Err(e) => panic!("{what}: cut failed: {e} (plane {plane:?})"),
+    }
+}
+
 pub fn check_pieces(mesh: &Mesh, pieces: &[Mesh], what: &str, plane: &Plane) {
     let v0 = volume(mesh);
     let mut total = 0.0;
@@ -172,4 +206,36 @@ pub fn check_pieces(mesh: &Mesh, pieces: &[Mesh], what: &str, plane: &Plane) {
         rel <= 1e-5,
         "{what}: volume {total} vs {v0} (rel {rel:e}) (plane {plane:?})"
     );
+}
+
+/// The cap polygons of a piece: the boundary of its inside-material triangles, as 2D
+/// points in the plane's frame and directed constraint edges (inside on the left when the
+/// cap faces the plane's normal, i.e. for the piece below).
+pub fn cap_polygons(piece: &Mesh, plane: &Plane) -> (Vec<[f64; 2]>, Vec<[u32; 2]>) {
+    let mut directed: HashMap<(u32, u32), i32> = HashMap::new();
+    for (t, tri) in piece.triangles().iter().enumerate() {
+        if piece.materials()[t] != INSIDE_MATERIAL {
+            continue;
+        }
+        for k in 0..3 {
+            let (a, b) = (tri[k], tri[(k + 1) % 3]);
+            *directed.entry((a.min(b), a.max(b))).or_insert(0) += if a < b { 1 } else { -1 };
+        }
+    }
+    let mut keys: Vec<_> = directed.into_iter().filter(|&(_, n)| n != 0).collect();
+    keys.sort();
+    let mut local: HashMap<u32, u32> = HashMap::new();
+    let mut pts = Vec::new();
+    let mut edges = Vec::new();
+    for ((lo, hi), n) in keys {
+        let (a, b) = if n > 0 { (lo, hi) } else { (hi, lo) };
+        let mut id = |v: u32| {
+            *local.entry(v).or_insert_with(|| {
+                pts.push(plane.project(piece.positions()[v as usize].map(|c| c as f64)));
+                (pts.len() - 1) as u32
+            })
+        };
+        edges.push([id(a), id(b)]);
+    }
+    (pts, edges)
 }
