@@ -145,6 +145,10 @@ fn cap_cdt_spade(bencher: divan::Bencher, name: &str) {
 }
 
 fn main() {
-    summary();
+    // `cargo bench` passes --bench; `cargo test --all-targets` runs this once without it,
+    // as a smoke test, so skip the slow summary there.
+    if std::env::args().any(|a| a == "--bench") {
+        summary();
+    }
     divan::main();
 }

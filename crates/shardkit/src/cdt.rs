@@ -32,7 +32,7 @@
 use std::collections::VecDeque;
 use std::fmt;
 
-use crate::predicates::{incircle, on_segment_interior, orient2d, Sign};
+use crate::predicates::{incircle, on_segment_interior, orient2d, segments_cross, Sign};
 
 /// "No triangle" / "no constraint".
 const NONE: u32 = u32::MAX;
@@ -850,12 +850,14 @@ impl Triangulator {
             }
             stall = 0;
             self.swap(t, i);
-            // The crossed region meets the constraint's line exactly in the constraint, so
-            // the new diagonal crosses it iff its ends are strictly on opposite sides.
             let (at_cur, at_end) = ((x2 == cur) | (y == cur), (x2 == end) | (y == end));
+            let real = (x2 < self.n) & (y < self.n);
             if at_cur & at_end {
                 self.made = t as u32;
-            } else if !(at_cur | at_end) && strictly_apart(self, cur, end, x2, y) {
+            } else if !(at_cur | at_end)
+                && real
+                && segments_cross(self.p(cur), self.p(end), self.p(x2), self.p(y))
+            {
                 self.cross.push_back((x2, y, t as u32));
                 continue;
             }
@@ -1284,7 +1286,6 @@ fn in_circle_symbolic(pts: &[[f64; 2]], n: u32, v: [u32; 4]) -> Sign {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::predicates::segments_cross;
     use spade::handles::{FixedFaceHandle, FixedVertexHandle, InnerTag};
     use spade::{ConstrainedDelaunayTriangulation, DelaunayTriangulation, Point2, Triangulation};
     use std::collections::{HashMap, HashSet};
@@ -1383,7 +1384,14 @@ mod tests {
     /// Structural checks shared by every test: canonical distinct indices, CCW and
     /// non-degenerate, each directed edge once, every piece present with the region on its
     /// left, and every other interior edge locally Delaunay (exact incircle).
-    fn check(points: &[[f64; 2]], tris: &[[u32; 3]], pieces: &[(u32, u32)], directed: bool) {
+    /// `presence`: `Some(true)` requires every piece as a directed edge (region on its left),
+    /// `Some(false)` in either direction, `None` not at all.
+    fn check(
+        points: &[[f64; 2]],
+        tris: &[[u32; 3]],
+        pieces: &[(u32, u32)],
+        presence: Option<bool>,
+    ) {
         let canon = canon_of(points);
         let mut apex: HashMap<(u32, u32), u32> = HashMap::new();
         for t in tris {
@@ -1402,9 +1410,12 @@ mod tests {
         }
         let cons: HashSet<(u32, u32)> =
             pieces.iter().flat_map(|&(a, b)| [(a, b), (b, a)]).collect();
-        for &(a, b) in pieces {
-            let present = apex.contains_key(&(a, b)) || (!directed && apex.contains_key(&(b, a)));
-            assert!(present, "constraint piece {a}->{b} missing");
+        if let Some(directed) = presence {
+            for &(a, b) in pieces {
+                let present =
+                    apex.contains_key(&(a, b)) || (!directed && apex.contains_key(&(b, a)));
+                assert!(present, "constraint piece {a}->{b} missing");
+            }
         }
         for (&(a, b), &c) in &apex {
             if cons.contains(&(a, b)) {
@@ -1505,7 +1516,7 @@ mod tests {
     fn check_cdt(points: &[[f64; 2]], constraints: &[[u32; 2]]) -> Vec<[u32; 3]> {
         let tris = triangulate_constrained(points, constraints).expect("triangulation");
         let pcs = pieces(points, constraints);
-        check(points, &tris, &pcs, true);
+        check(points, &tris, &pcs, Some(true));
         assert_eq!(
             tris.len(),
             spade_region_count(points, &pcs),
@@ -1550,7 +1561,7 @@ mod tests {
 
     fn check_delaunay(points: &[[f64; 2]]) -> Vec<[u32; 3]> {
         let tris = delaunay(points).expect("delaunay");
-        check(points, &tris, &[], true);
+        check(points, &tris, &[], Some(true));
         assert_eq!(tris.len(), spade_delaunay_count(points), "count vs spade");
         let hull = hull_area(points);
         if hull > 0.0 {
@@ -1798,6 +1809,24 @@ mod tests {
         let tris = check_cdt(&pts, &cons);
         assert_rel(total_area(&pts, &tris), 2.0, 1e-12);
         assert!(tris.iter().all(|t| !t.contains(&9)), "outside point used");
+
+        // A lone clockwise loop: the unbounded outside, clipped to the convex hull.
+        let mut pts = Vec::new();
+        let mut cons = Vec::new();
+        square(&mut pts, &mut cons, 1.0, 2, false);
+        pts.extend([
+            [-3.0, -2.0],
+            [4.0, -2.5],
+            [3.0, 3.0],
+            [-2.0, 2.0],
+            [0.2, 0.1],
+        ]);
+        let tris = check_cdt(&pts, &cons);
+        assert_rel(total_area(&pts, &tris), hull_area(&pts) - 4.0, 1e-12);
+        assert!(
+            tris.iter().all(|t| !t.contains(&12)),
+            "point inside the hole used"
+        );
     }
 
     #[test]
@@ -1875,7 +1904,7 @@ mod tests {
     #[test]
     fn constraints_both_ways_keep_both_sides() {
         let pts = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
-        // The diagonal 1–3 is not Delaunay-preferred over 0–2 only by tie; force 0–2's rival.
+        // A unit square (all four points cocircular) with the diagonal 1–3 given both ways.
         let cons = [[0, 1], [1, 2], [2, 3], [3, 0], [1, 3], [3, 1]];
         let tris = check_cdt(&pts, &cons);
         assert_eq!(tris.len(), 2);
@@ -1908,8 +1937,8 @@ mod tests {
                 pts.push([0.9, y]);
             }
             let n = pts.len();
-            // Hull as a both-ways constraint is not needed: both-ways segments keep both sides,
-            // so the region is the whole hull, minus nothing.
+            // Non-crossing segments, each given both ways: both sides of each are inside, so
+            // the region is every triangle reachable from a segment without crossing one.
             let mut segs: Vec<[u32; 2]> = Vec::new();
             for _ in 0..3 * n {
                 let (a, b) = (rng.below(n) as u32, rng.below(n) as u32);
@@ -1934,7 +1963,7 @@ mod tests {
             }
             let tris = triangulate_constrained(&pts, &cons).expect("cdt");
             let pcs = pieces(&pts, &cons);
-            check(&pts, &tris, &pcs, false);
+            check(&pts, &tris, &pcs, Some(false));
             // The region is the part of the hull reachable from the segments: spade agrees.
             assert_eq!(tris.len(), spade_region_count(&pts, &pcs));
         }
@@ -2007,32 +2036,33 @@ mod tests {
         // A cap-like loop: a rectangle whose sides carry many points that are a few ulps off
         // the straight line, inwards and outwards, plus a hole of the same kind.
         let mut rng = Rng::new(77);
-        let mut side_loop = |pts: &mut Vec<[f64; 2]>, cons: &mut Vec<[u32; 2]>, h: f64, ccw| {
-            let corners = [[-h, -h * 0.6], [h, -h * 0.6], [h, h * 0.6], [-h, h * 0.6]];
-            let mut lp = Vec::new();
-            for s in 0..4 {
-                let (a, b) = (corners[s], corners[(s + 1) % 4]);
-                let m = 30 + rng.below(40);
-                for k in 0..m {
-                    let f = k as f64 / m as f64;
-                    let mut q = [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])];
-                    if k > 0 {
-                        let ulps = rng.below(7) as f64 - 3.0;
-                        q[(s + 1) % 2] += ulps * f64::EPSILON * h;
+        let mut side_loop =
+            |pts: &mut Vec<[f64; 2]>, cons: &mut Vec<[u32; 2]>, h: f64, ccw: bool| {
+                let corners = [[-h, -h * 0.6], [h, -h * 0.6], [h, h * 0.6], [-h, h * 0.6]];
+                let mut lp = Vec::new();
+                for s in 0..4 {
+                    let (a, b) = (corners[s], corners[(s + 1) % 4]);
+                    let m = 30 + rng.below(40);
+                    for k in 0..m {
+                        let f = k as f64 / m as f64;
+                        let mut q = [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])];
+                        if k > 0 {
+                            let ulps = rng.below(7) as f64 - 3.0;
+                            q[(s + 1) % 2] += ulps * f64::EPSILON * h;
+                        }
+                        lp.push(q);
                     }
-                    lp.push(q);
                 }
-            }
-            if !ccw {
-                lp.reverse();
-            }
-            let base = pts.len() as u32;
-            let n = lp.len() as u32;
-            pts.extend(lp);
-            for k in 0..n {
-                cons.push([base + k, base + (k + 1) % n]);
-            }
-        };
+                if !ccw {
+                    lp.reverse();
+                }
+                let base = pts.len() as u32;
+                let n = lp.len() as u32;
+                pts.extend(lp);
+                for k in 0..n {
+                    cons.push([base + k, base + (k + 1) % n]);
+                }
+            };
         let mut pts = Vec::new();
         let mut cons = Vec::new();
         side_loop(&mut pts, &mut cons, 1.0, true);
@@ -2041,6 +2071,39 @@ mod tests {
         assert_eq!(tris.len(), pts.len() + 2 - 2);
         assert_rel(total_area(&pts, &tris), shoelace(&pts, &cons), 1e-12);
         check_delaunay(&pts);
+    }
+
+    #[test]
+    fn arbitrary_input_gives_a_result_or_a_typed_error() {
+        let mut seen = HashSet::new();
+        for seed in 0..300u64 {
+            let mut rng = Rng::new(3000 + seed);
+            let n = 1 + rng.below(60);
+            let grid = 1 + rng.below(8);
+            let pts: Vec<[f64; 2]> = (0..n)
+                .map(|_| [rng.below(grid + 1) as f64, rng.below(grid + 1) as f64])
+                .collect();
+            let cons: Vec<[u32; 2]> = (0..rng.below(12))
+                .map(|_| [rng.below(n) as u32, rng.below(n) as u32])
+                .collect();
+            match triangulate_constrained(&pts, &cons) {
+                Ok(tris) => {
+                    check(&pts, &tris, &pieces(&pts, &cons), None);
+                    seen.insert("ok");
+                }
+                Err(CdtError::CrossingConstraints { first, second }) => {
+                    assert!(first < second && second < cons.len());
+                    seen.insert("crossing");
+                }
+                Err(CdtError::InconsistentConstraints { constraint }) => {
+                    assert!(constraint < cons.len());
+                    seen.insert("inconsistent");
+                }
+                Err(e) => panic!("unexpected {e:?} for seed {seed}"),
+            }
+            check(&pts, &delaunay(&pts).expect("delaunay"), &[], None);
+        }
+        assert_eq!(seen.len(), 3, "{seen:?}");
     }
 
     #[test]
@@ -2134,90 +2197,5 @@ mod tests {
         }
         .to_string();
         assert!(msg.contains('1') && msg.contains('2'));
-    }
-
-    /// Median seconds of `runs` calls of `f`.
-    fn median_time(runs: usize, mut f: impl FnMut() -> usize) -> f64 {
-        let mut times = Vec::with_capacity(runs);
-        let mut sink = 0usize;
-        for _ in 0..runs {
-            let t0 = std::time::Instant::now();
-            sink = sink.wrapping_add(f());
-            times.push(t0.elapsed().as_secs_f64());
-        }
-        assert!(sink > 0);
-        times.sort_by(f64::total_cmp);
-        times[runs / 2]
-    }
-
-    #[test]
-    #[ignore = "timing comparison with spade; run with --ignored --nocapture in release"]
-    fn timing_against_spade() {
-        for &(n_out, n_in) in &[(240usize, 60usize), (800, 200), (4000, 1000)] {
-            let mut rng = Rng::new(9);
-            let mut pts = Vec::new();
-            let mut cons = Vec::new();
-            star(
-                &mut rng,
-                &mut pts,
-                &mut cons,
-                [0.0, 0.0],
-                n_out,
-                (0.6, 1.0),
-                true,
-            );
-            star(
-                &mut rng,
-                &mut pts,
-                &mut cons,
-                [0.0, 0.0],
-                n_in,
-                (0.2, 0.4),
-                false,
-            );
-            let ours = triangulate_constrained(&pts, &cons).expect("cdt");
-            assert_eq!(ours.len(), pts.len());
-            let runs = 31;
-            let t_ours = median_time(runs, || {
-                triangulate_constrained(&pts, &cons).map_or(0, |t| t.len())
-            });
-            let t_dt = median_time(runs, || delaunay(&pts).map_or(0, |t| t.len()));
-            let verts: Vec<Point2<f64>> = pts.iter().map(|p| Point2::new(p[0], p[1])).collect();
-            let edges: Vec<[usize; 2]> = cons
-                .iter()
-                .map(|c| [c[0] as usize, c[1] as usize])
-                .collect();
-            let t_bulk = median_time(runs, || {
-                ConstrainedDelaunayTriangulation::<Point2<f64>>::bulk_load_cdt(
-                    verts.clone(),
-                    edges.clone(),
-                )
-                .map_or(0, |c| c.num_inner_faces())
-            });
-            let t_incr = median_time(runs, || {
-                let mut cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::new();
-                let hs: Vec<FixedVertexHandle> = verts
-                    .iter()
-                    .map(|p| cdt.insert(*p).expect("insert"))
-                    .collect();
-                for e in &edges {
-                    cdt.add_constraint(hs[e[0]], hs[e[1]]);
-                }
-                cdt.num_inner_faces()
-            });
-            let t_sdt = median_time(runs, || {
-                DelaunayTriangulation::<Point2<f64>>::bulk_load(verts.clone())
-                    .map_or(0, |d| d.num_inner_faces())
-            });
-            println!(
-                "n={:5}: ours cdt {:8.1} us | spade bulk_load_cdt {:8.1} us | spade insert+add_constraint {:8.1} us || ours delaunay {:8.1} us | spade bulk_load {:8.1} us",
-                pts.len(),
-                t_ours * 1e6,
-                t_bulk * 1e6,
-                t_incr * 1e6,
-                t_dt * 1e6,
-                t_sdt * 1e6
-            );
-        }
     }
 }

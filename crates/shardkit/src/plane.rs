@@ -82,10 +82,26 @@ pub(crate) fn norm(a: [f64; 3]) -> f64 {
 fn max_abs(a: [f64; 3]) -> f64 {
     a[0].abs().max(a[1].abs()).max(a[2].abs())
 }
+/// The binary exponent of a finite non-zero `x` (`x = m · 2^e`, `1 ≤ |m| < 2`), read
+/// from its bits so that it is the same on every platform.
+fn exponent(x: f64) -> i32 {
+    let bits = x.abs().to_bits();
+    let e = (bits >> 52) as i32;
+    if e == 0 {
+        // Subnormal: count from the leading bit of the mantissa.
+        -1074 + (63 - bits.leading_zeros() as i32)
+    } else {
+        e - 1023
+    }
+}
+
 /// Scales `t` by a power of two (exactly) so that its largest component is near `target`.
 fn rescale_pow2(t: [f64; 3], target: f64) -> [f64; 3] {
-    let e = target.log2().floor() as i32 - max_abs(t).log2().floor() as i32;
-    scale(t, 2f64.powi(e.clamp(-1000, 1000)))
+    let e = (exponent(target) - exponent(max_abs(t))).clamp(-1000, 1000);
+    // 2^e, split in two factors so that each stays a normal number.
+    let (e1, e2) = (e / 2, e - e / 2);
+    let f = |e: i32| f64::from_bits(((e + 1023) as u64) << 52);
+    scale(scale(t, f(e1)), f(e2))
 }
 
 const MAX_COORD: f64 = 1e60;
