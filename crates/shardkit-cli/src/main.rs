@@ -6,8 +6,9 @@ mod obj;
 use clap::{Parser, Subcommand};
 use serde_json::{json, Value};
 use shardkit::{
-    builtin, check_closed, check_degenerate, inspect, plane_split, repair, split_islands, volume,
-    CutOptions, Mesh, MeshReport, Plane, RepairOptions,
+    builtin, check_closed, check_degenerate, fracture_planar, inspect, plane_split, repair,
+    split_islands, volume, CutOptions, CutPoint, Mesh, MeshReport, Normals, PlanarOptions, Plane,
+    RepairOptions,
 };
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -48,6 +49,38 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Break a mesh into fragments and write them as OBJ objects.
+    Fracture {
+        /// An OBJ file or a built-in mesh name (see `slice`).
+        input: String,
+        /// How to break it.
+        #[arg(long, value_enum, default_value_t = Method::Planar)]
+        method: Method,
+        /// How many fragments (at least).
+        #[arg(long, default_value_t = 8)]
+        pieces: usize,
+        /// Seed of the random planes.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Impact point X,Y,Z: cuts pass through it (or near it, with --radius).
+        #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
+        impact: Option<[f64; 3]>,
+        /// Cuts pass within this distance of the impact point.
+        #[arg(long)]
+        radius: Option<f64>,
+        /// Axes the plane normals may use, e.g. "xz" for a wall standing in the xz plane.
+        #[arg(long, default_value = "xyz")]
+        axes: String,
+        /// Close holes and drop degenerate or duplicate faces first.
+        #[arg(long)]
+        repair: bool,
+        /// Output OBJ file, one object per fragment.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        /// Print one record per fragment and the time as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Report closedness, orientation, volume, components and problems of a mesh.
     Validate {
         /// An OBJ file or a built-in mesh name (see `slice`).
@@ -73,6 +106,22 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+}
+
+/// Fracture methods.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum Method {
+    /// Repeated plane cuts (thesis 3.4).
+    Planar,
+}
+
+fn parse_point(s: &str) -> Result<[f64; 3], String> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|x| x.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("'{s}': {e}"))?;
+    <[f64; 3]>::try_from(v.as_slice()).map_err(|_| format!("'{s}': expected 3 numbers X,Y,Z"))
 }
 
 fn parse_plane(s: &str) -> Result<[f64; 6], String> {
@@ -139,16 +188,22 @@ fn problems(r: &MeshReport) -> Vec<String> {
     if r.degenerate_triangles > 0 {
         p.push(format!("{} degenerate triangles", r.degenerate_triangles));
     }
-    if r.self_intersections > 0 {
-        p.push(format!(
-            "{} pairs of triangles pass through each other (cuts through there are refused)",
-            r.self_intersections
-        ));
-    }
     if r.closed && r.volume <= 0.0 {
         p.push("faces point inward (negative volume)".into());
     }
     p
+}
+
+/// What is worth knowing but does not break the closed-mesh invariants.
+fn warnings(r: &MeshReport) -> Vec<String> {
+    let mut w = Vec::new();
+    if r.self_intersections > 0 {
+        w.push(format!(
+            "{} pairs of triangles pass through each other (cuts through there are refused)",
+            r.self_intersections
+        ));
+    }
+    w
 }
 
 fn run(cli: Cli) -> Result<bool, String> {
@@ -176,6 +231,7 @@ fn run(cli: Cli) -> Result<bool, String> {
                         let mut v = report_json(r);
                         v["name"] = json!(n);
                         v["problems"] = json!(p);
+                        v["warnings"] = json!(warnings(r));
                         v
                     })
                     .collect();
@@ -213,10 +269,102 @@ fn run(cli: Cli) -> Result<bool, String> {
                     for p in probs {
                         println!("    problem: {p}");
                     }
+                    for w in warnings(r) {
+                        println!("    warning: {w}");
+                    }
                 }
                 println!("  {}", if ok { "no problems" } else { "problems found" });
             }
             Ok(!strict || ok)
+        }
+        Command::Fracture {
+            input,
+            method,
+            pieces,
+            seed,
+            impact,
+            radius,
+            axes,
+            repair: do_repair,
+            output,
+            json,
+        } => {
+            let mut mesh = load(&input)?;
+            if do_repair {
+                mesh = repair(&mesh, &RepairOptions::default())
+                    .map_err(|e| e.to_string())?
+                    .0;
+            }
+            let point = match (impact, radius) {
+                (Some(p), Some(r)) => CutPoint::NearImpact {
+                    point: p,
+                    radius: r,
+                },
+                (Some(p), None) => CutPoint::Impact(p),
+                (None, None) => CutPoint::Centre,
+                (None, Some(_)) => return Err("--radius needs --impact".into()),
+            };
+            if let Some(c) = axes.chars().find(|c| !"xyz".contains(*c)) {
+                return Err(format!("--axes: '{c}' is not one of x, y, z"));
+            }
+            let normals = Normals::Axes {
+                x: axes.contains('x'),
+                y: axes.contains('y'),
+                z: axes.contains('z'),
+            };
+            let opts = PlanarOptions {
+                pieces,
+                seed,
+                point,
+                normals,
+                ..PlanarOptions::default()
+            };
+            let start = Instant::now();
+            let frags = match method {
+                Method::Planar => fracture_planar(&mesh, &opts),
+            }
+            .map_err(|e| format!("{input}: {e}"))?;
+            let ms = start.elapsed().as_secs_f64() * 1e3;
+            if let Some(out) = &output {
+                let names: Vec<String> =
+                    (0..frags.len()).map(|i| format!("fragment_{i}")).collect();
+                let refs: Vec<(String, &Mesh)> = names
+                    .iter()
+                    .cloned()
+                    .zip(frags.iter().map(|f| &f.mesh))
+                    .collect();
+                obj::write_obj(out, &refs).map_err(|e| format!("{}: {e}", out.display()))?;
+            }
+            if json {
+                let v = json!({
+                    "input": input,
+                    "method": "planar",
+                    "pieces_asked": pieces,
+                    "seed": seed,
+                    "fracture_ms": ms,
+                    "output": output.as_ref().map(|o| o.display().to_string()),
+                    "fragments": frags.iter().map(|f| json!({
+                        "vertices": f.mesh.vertex_count(),
+                        "triangles": f.mesh.triangle_count(),
+                        "volume": f.mass.volume,
+                        "centroid": f.mass.centroid,
+                    })).collect::<Vec<_>>(),
+                });
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?
+                );
+            } else {
+                let tris: usize = frags.iter().map(|f| f.mesh.triangle_count()).sum();
+                println!(
+                    "{input}: {} fragments ({tris} triangles) in {ms:.3} ms",
+                    frags.len()
+                );
+                if let Some(o) = &output {
+                    println!("  wrote {}", o.display());
+                }
+            }
+            Ok(true)
         }
         Command::Repair {
             input,

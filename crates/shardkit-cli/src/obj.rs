@@ -372,7 +372,8 @@ fn object_name(name: &str, index: usize) -> String {
 /// the file, preceded by `usemtl outer_<k>` or `usemtl inside` wherever the material
 /// changes. No `.mtl` file is written.
 ///
-/// The file is written to a temporary file beside `path`, flushed to disk and renamed
+/// Missing parent directories are created. The file is written to a temporary file
+/// beside `path`, flushed to disk and renamed
 /// over `path`, so a reader never sees half a file; on error the temporary is removed.
 pub fn write_obj(path: &Path, pieces: &[(String, &Mesh)]) -> io::Result<()> {
     let file_name = path.file_name().ok_or_else(|| {
@@ -381,6 +382,9 @@ pub fn write_obj(path: &Path, pieces: &[(String, &Mesh)]) -> io::Result<()> {
             format!("{}: not a file path", path.display()),
         )
     })?;
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        fs::create_dir_all(dir)?;
+    }
     let mut tmp_name = std::ffi::OsString::from(".");
     tmp_name.push(file_name);
     tmp_name.push(format!(".{}.tmp", std::process::id()));
@@ -656,10 +660,12 @@ mod tests {
     fn write_errors_leave_nothing_behind() {
         let dir = scratch("write-error");
         let m = tetra(false, vec![0; 4]);
-        let path = dir.join("no-such-dir").join("out.obj");
+        // A parent that is a file cannot be created as a directory.
+        fs::write(dir.join("file"), "x").unwrap();
+        let path = dir.join("file").join("out.obj");
         assert!(write_obj(&path, &[("a".into(), &m)]).is_err());
         assert!(write_obj(Path::new("/"), &[("a".into(), &m)]).is_err());
-        assert_eq!(fs::read_dir(&dir).unwrap().count(), 0);
+        assert_eq!(fs::read_dir(&dir).unwrap().count(), 1);
         fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -55,6 +55,50 @@ fn slice_builtin_writes_valid_pieces_as_json() {
 }
 
 #[test]
+fn output_directories_are_created() {
+    let out = out_dir("nested").join("a/b/c/pieces.obj");
+    let _ = std::fs::remove_dir_all(out_dir("nested").join("a"));
+    let o = shardkit(&["slice", "builtin:cube", "-o", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.is_file());
+}
+
+#[test]
+fn fracture_writes_n_fragments_and_json() {
+    let out = out_dir("fracture").join("bunny.obj");
+    let o = shardkit(&[
+        "fracture",
+        "builtin:bunny",
+        "--pieces",
+        "25",
+        "--seed",
+        "3",
+        "-o",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let frags = v["fragments"].as_array().unwrap();
+    assert!(frags.len() >= 25);
+    assert!(v["fracture_ms"].as_f64().unwrap() > 0.0);
+    for f in frags {
+        assert!(f["volume"].as_f64().unwrap() > 0.0);
+        assert_eq!(f["centroid"].as_array().unwrap().len(), 3);
+    }
+    let check = shardkit(&["validate", out.to_str().unwrap(), "--strict"]);
+    assert!(
+        check.status.success(),
+        "{}",
+        String::from_utf8_lossy(&check.stdout)
+    );
+    let bad = shardkit(&["fracture", "builtin:cube", "--axes", "q"]);
+    assert_eq!(bad.status.code(), Some(1));
+    let bad = shardkit(&["fracture", "builtin:cube", "--radius", "0.1"]);
+    assert_eq!(bad.status.code(), Some(1));
+}
+
+#[test]
 fn sliced_obj_reads_back_closed() {
     let out = out_dir("roundtrip").join("bunny.obj");
     let o = shardkit(&["slice", "builtin:bunny", "-o", out.to_str().unwrap()]);

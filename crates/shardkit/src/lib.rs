@@ -31,6 +31,7 @@ mod invariants;
 mod islands;
 mod mass_properties;
 mod mesh;
+mod planar_fracture;
 mod plane;
 mod plane_split;
 mod predicates;
@@ -47,6 +48,9 @@ pub use invariants::{
 pub use islands::{split_islands, triangle_components};
 pub use mass_properties::{mass_properties, volume, MassProperties};
 pub use mesh::{Mesh, MeshBuffers, MeshError, INSIDE_MATERIAL};
+pub use planar_fracture::{
+    fracture_planar, CutPoint, FractureError, Fragment, Normals, PlanarOptions,
+};
 pub use plane::{Plane, PlaneError};
 pub use plane_split::{plane_split, CapOptions, CutError, CutOptions, Split};
 pub use predicates::Sign;

@@ -239,3 +239,40 @@ pub fn cap_polygons(piece: &Mesh, plane: &Plane) -> (Vec<[f64; 2]>, Vec<[u32; 2]
     }
     (pts, edges)
 }
+
+/// The winding number of a closed mesh around `q` (sum of signed solid angles / 4π, by
+/// Van Oosterom and Strackee's formula): about 1 inside, 0 outside.
+pub fn winding_number(mesh: &Mesh, q: [f64; 3]) -> f64 {
+    let mut total = 0.0;
+    for t in mesh.triangles() {
+        let [a, b, c] = t.map(|v| {
+            let p = mesh.positions()[v as usize];
+            [p[0] as f64 - q[0], p[1] as f64 - q[1], p[2] as f64 - q[2]]
+        });
+        let la = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+        let lb = (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]).sqrt();
+        let lc = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
+        let det = a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
+            + a[2] * (b[0] * c[1] - b[1] * c[0]);
+        let dot = |u: [f64; 3], v: [f64; 3]| u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+        let den = la * lb * lc + dot(a, b) * lc + dot(b, c) * la + dot(c, a) * lb;
+        total += 2.0 * det.atan2(den);
+    }
+    total / (4.0 * std::f64::consts::PI)
+}
+
+/// Random points in the mesh's bounds that lie clearly inside it (winding number > 0.9).
+pub fn inside_samples(mesh: &Mesh, n: usize, rng: &mut Rng) -> Vec<[f64; 3]> {
+    let (lo, hi) = mesh.bounds();
+    let mut out = Vec::new();
+    for _ in 0..n * 50 {
+        if out.len() == n {
+            break;
+        }
+        let p = [0, 1, 2].map(|k| rng.range(lo[k] as f64, hi[k] as f64));
+        if winding_number(mesh, p) > 0.9 {
+            out.push(p);
+        }
+    }
+    out
+}

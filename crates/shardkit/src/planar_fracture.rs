@@ -1,0 +1,310 @@
+//! Breaking a closed mesh into N fragments by repeated plane cuts (thesis 3.4).
+//!
+//! A FIFO of pieces: the front piece is cut by a plane through its centre, through the
+//! impact point, or through the impact point moved by a random offset within a radius,
+//! with a random normal or one limited to chosen axes. Both sides (split into islands,
+//! thesis 3.5) go to the back. A plane that misses the piece, or meets a place where the
+//! mesh passes through itself, is drawn again; after `max_attempts` draws the piece's own
+//! centroid is used, so N pieces asked give at least N fragments whenever the pieces can
+//! be cut at all.
+//!
+//! Cuts go level by level: the pieces cut in one round are the ones the FIFO would cut
+//! next, and they are independent, each with its own random stream (SplitMix64 keyed by
+//! the seed and the piece's number), so a round can run in any order, or in parallel,
+//! with the same result bit for bit.
+
+use crate::invariants::{check_closed, check_degenerate, InvariantError};
+use crate::islands::split_islands;
+use crate::mass_properties::{mass_properties, MassProperties};
+use crate::mesh::Mesh;
+use crate::plane::Plane;
+use crate::plane_split::{plane_split, CapOptions, CutError, CutOptions};
+use std::collections::VecDeque;
+use std::fmt;
+
+/// Where the cutting planes pass.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CutPoint {
+    /// Through each piece's centroid.
+    Centre,
+    /// Through the impact point (falling back to the centroid for pieces it misses).
+    Impact([f64; 3]),
+    /// Through the impact point moved by a uniform random offset within `radius`.
+    NearImpact {
+        /// The impact point.
+        point: [f64; 3],
+        /// Radius of the offset ball.
+        radius: f64,
+    },
+}
+
+/// Which way the cutting planes face.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Normals {
+    /// Uniformly random directions.
+    Random,
+    /// Random directions with the components not allowed set to zero (thesis 3.4): for
+    /// example only `x` and `z` for cuts across a thin vertical wall.
+    Axes {
+        /// Whether the normal may have an x component.
+        x: bool,
+        /// Whether the normal may have a y component.
+        y: bool,
+        /// Whether the normal may have a z component.
+        z: bool,
+    },
+}
+
+/// Options of [`fracture_planar`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlanarOptions {
+    /// How many fragments to make (at least; islands may add more).
+    pub pieces: usize,
+    /// Seed of the random planes: the same mesh, options and seed give the same fragments.
+    pub seed: u64,
+    /// Where the planes pass.
+    pub point: CutPoint,
+    /// Which way they face.
+    pub normals: Normals,
+    /// How the inside faces are made.
+    pub caps: CapOptions,
+    /// Plane draws per piece before falling back to its centroid.
+    pub max_attempts: u32,
+}
+
+impl Default for PlanarOptions {
+    fn default() -> Self {
+        PlanarOptions {
+            pieces: 8,
+            seed: 0,
+            point: CutPoint::Centre,
+            normals: Normals::Random,
+            caps: CapOptions::default(),
+            max_attempts: 8,
+        }
+    }
+}
+
+/// A piece of a broken mesh.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fragment {
+    /// Its closed mesh; inside faces have the cap material.
+    pub mesh: Mesh,
+    /// Its volume, centroid and inertia (unit density).
+    pub mass: MassProperties,
+}
+
+/// Why a fracture could not be made.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FractureError {
+    /// The input is not a closed, consistently oriented, non-degenerate mesh (repair it).
+    InvalidMesh(InvariantError),
+    /// An option is out of range.
+    InvalidOptions(&'static str),
+    /// A cut failed in a way that another plane cannot avoid.
+    Cut(CutError),
+}
+
+impl fmt::Display for FractureError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            FractureError::InvalidMesh(e) => write!(f, "the mesh cannot be fractured: {e}"),
+            FractureError::InvalidOptions(what) => write!(f, "invalid fracture options: {what}"),
+            FractureError::Cut(e) => write!(f, "a cut failed: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for FractureError {}
+
+/// SplitMix64: a small, fast, well-mixed generator that is the same on every platform.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct SplitMix64(u64);
+
+impl SplitMix64 {
+    pub fn new(seed: u64, stream: u64) -> SplitMix64 {
+        let mut r = SplitMix64(seed ^ stream.wrapping_mul(0xd1b5_4a32_d192_ed03));
+        r.next_u64();
+        r
+    }
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+    /// Uniform in [-1, 1).
+    pub fn signed(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    }
+    /// A uniformly random direction in the unit ball (by rejection), or on its sphere.
+    pub fn in_ball(&mut self, mask: [bool; 3], on_sphere: bool) -> [f64; 3] {
+        for _ in 0..64 {
+            let v = [0, 1, 2].map(|k| if mask[k] { self.signed() } else { 0.0 });
+            let l2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+            if l2 <= 1.0 && l2 > 1e-6 {
+                return if on_sphere {
+                    let l = l2.sqrt();
+                    v.map(|c| c / l)
+                } else {
+                    v
+                };
+            }
+        }
+        // Practically unreachable (probability < 1e-30): any allowed axis.
+        let k = mask.iter().position(|&m| m).unwrap_or(0);
+        let mut v = [0.0; 3];
+        v[k] = 1.0;
+        v
+    }
+}
+
+fn centroid(mesh: &Mesh) -> [f64; 3] {
+    let c = mass_properties(mesh).centroid;
+    if c.iter().all(|x| x.is_finite()) {
+        c
+    } else {
+        let (lo, hi) = mesh.bounds();
+        [0, 1, 2].map(|k| (lo[k] as f64 + hi[k] as f64) * 0.5)
+    }
+}
+
+/// Cuts one piece in two (or more, with islands), trying new planes where one misses.
+/// `None` when no plane cuts it (for example a piece too thin to split in `f32`).
+fn cut_piece(
+    piece: &Mesh,
+    options: &PlanarOptions,
+    stream: u64,
+    cut: &CutOptions,
+) -> Result<Option<Vec<Mesh>>, CutError> {
+    let mut rng = SplitMix64::new(options.seed, stream);
+    let mask = match options.normals {
+        Normals::Random => [true; 3],
+        Normals::Axes { x, y, z } => [x, y, z],
+    };
+    let attempts = options.max_attempts.max(1);
+    for attempt in 0..attempts * 2 {
+        let fallback = attempt >= attempts;
+        let origin = match (options.point, fallback) {
+            (CutPoint::Centre, _) | (_, true) => centroid(piece),
+            (CutPoint::Impact(p), false) => p,
+            (CutPoint::NearImpact { point, radius }, false) => {
+                let d = rng.in_ball([true; 3], false);
+                [0, 1, 2].map(|k| point[k] + d[k] * radius)
+            }
+        };
+        let normal = rng.in_ball(mask, true);
+        let Ok(plane) = Plane::new(origin, normal) else {
+            continue;
+        };
+        match plane_split(piece, &plane, cut) {
+            Ok(split) => {
+                if let (Some(b), Some(a)) = (split.below, split.above) {
+                    let mut out = split_islands(&b);
+                    out.extend(split_islands(&a));
+                    return Ok(Some(out));
+                }
+            }
+            Err(CutError::SelfIntersecting { .. }) => continue,
+            Err(e) => return Err(e),
+        }
+    }
+    Ok(None)
+}
+
+/// Cuts one round of pieces; each uses only its own random stream, so the order of the
+/// work does not change the result.
+fn cut_round(
+    round: &[(u64, Mesh)],
+    options: &PlanarOptions,
+    cut: &CutOptions,
+) -> Vec<Result<Option<Vec<Mesh>>, CutError>> {
+    round
+        .iter()
+        .map(|(id, m)| cut_piece(m, options, *id, cut))
+        .collect()
+}
+
+/// Breaks a closed mesh into at least `options.pieces` closed fragments by repeated plane
+/// cuts (thesis 3.4), each with its mass properties.
+///
+/// # Errors
+/// [`FractureError::InvalidMesh`] if the input is open, non-manifold, inconsistently
+/// oriented or has degenerate triangles (see [`crate::repair`]);
+/// [`FractureError::InvalidOptions`] for zero pieces, no allowed normal axis, or a
+/// non-finite impact point or radius.
+pub fn fracture_planar(
+    mesh: &Mesh,
+    options: &PlanarOptions,
+) -> Result<Vec<Fragment>, FractureError> {
+    if options.pieces == 0 {
+        return Err(FractureError::InvalidOptions("pieces must be at least 1"));
+    }
+    if let Normals::Axes { x, y, z } = options.normals {
+        if !(x || y || z) {
+            return Err(FractureError::InvalidOptions(
+                "no axis is allowed for the normals",
+            ));
+        }
+    }
+    match options.point {
+        CutPoint::Impact(p) if p.iter().any(|c| !c.is_finite()) => {
+            return Err(FractureError::InvalidOptions(
+                "the impact point is not finite",
+            ))
+        }
+        CutPoint::NearImpact { point, radius }
+            if point.iter().any(|c| !c.is_finite()) || !radius.is_finite() || radius < 0.0 =>
+        {
+            return Err(FractureError::InvalidOptions(
+                "the impact point or radius is not finite and non-negative",
+            ))
+        }
+        _ => {}
+    }
+    check_closed(mesh).map_err(FractureError::InvalidMesh)?;
+    check_degenerate(mesh).map_err(FractureError::InvalidMesh)?;
+    let cut = CutOptions {
+        caps: Some(options.caps),
+    };
+
+    // Pieces are numbered in the order they are made; the number keys the random stream.
+    let mut next_id = 1u64;
+    let mut queue: VecDeque<(u64, Mesh)> = split_islands(mesh)
+        .into_iter()
+        .map(|m| {
+            next_id += 1;
+            (next_id - 1, m)
+        })
+        .collect();
+    let mut done: Vec<(u64, Mesh)> = Vec::new();
+    while queue.len() + done.len() < options.pieces && !queue.is_empty() {
+        // One round: cut as many front pieces as fragments are still missing.
+        let want = (options.pieces - queue.len() - done.len()).min(queue.len());
+        let round: Vec<(u64, Mesh)> = queue.drain(..want).collect();
+        let results = cut_round(&round, options, &cut);
+        for ((id, piece), result) in round.into_iter().zip(results) {
+            match result.map_err(FractureError::Cut)? {
+                Some(parts) => {
+                    for p in parts {
+                        queue.push_back((next_id, p));
+                        next_id += 1;
+                    }
+                }
+                // It cannot be cut: it is final.
+                None => done.push((id, piece)),
+            }
+        }
+    }
+    let mut all: Vec<(u64, Mesh)> = done;
+    all.extend(queue);
+    all.sort_by_key(|(id, _)| *id);
+    Ok(all
+        .into_iter()
+        .map(|(_, m)| Fragment {
+            mass: mass_properties(&m),
+            mesh: m,
+        })
+        .collect())
+}
