@@ -77,6 +77,19 @@ pub fn split_islands(mesh: &Mesh) -> Vec<Mesh> {
     if count <= 1 {
         return vec![mesh.clone()];
     }
+    parts(mesh, &comp, count)
+}
+
+/// [`split_islands`] that takes the mesh, so a connected one is not copied.
+pub(crate) fn into_islands(mesh: Mesh) -> Vec<Mesh> {
+    let (comp, count) = triangle_components(&mesh);
+    if count <= 1 {
+        return vec![mesh];
+    }
+    parts(&mesh, &comp, count)
+}
+
+fn parts(mesh: &Mesh, comp: &[u32], count: usize) -> Vec<Mesh> {
     let mut groups: Vec<Vec<u32>> = vec![Vec::new(); count];
     for (t, &c) in comp.iter().enumerate() {
         groups[c as usize].push(t as u32);

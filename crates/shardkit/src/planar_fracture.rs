@@ -14,7 +14,7 @@
 //! with the same result bit for bit.
 
 use crate::invariants::{check_closed, check_degenerate, InvariantError};
-use crate::islands::split_islands;
+use crate::islands::into_islands;
 use crate::mass_properties::{mass_properties, MassProperties};
 use crate::mesh::Mesh;
 use crate::plane::Plane;
@@ -160,13 +160,28 @@ impl SplitMix64 {
     }
 }
 
+/// The centre of a piece's volume (first moments only), or of its bounds if it has none.
 fn centroid(mesh: &Mesh) -> [f64; 3] {
-    let c = mass_properties(mesh).centroid;
-    if c.iter().all(|x| x.is_finite()) {
-        c
+    let (lo, hi) = mesh.bounds();
+    let r = [0, 1, 2].map(|k| (lo[k] as f64 + hi[k] as f64) * 0.5);
+    let (mut v, mut m) = (0.0, [0.0f64; 3]);
+    for t in &mesh.triangles {
+        let [a, b, c] = t.map(|i| {
+            let p = mesh.positions[i as usize];
+            [p[0] as f64 - r[0], p[1] as f64 - r[1], p[2] as f64 - r[2]]
+        });
+        // Six times the signed volume of the tetrahedron (r, a, b, c).
+        let d = a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
+            + a[2] * (b[0] * c[1] - b[1] * c[0]);
+        v += d;
+        for k in 0..3 {
+            m[k] += d * (a[k] + b[k] + c[k]);
+        }
+    }
+    if v > 0.0 {
+        [0, 1, 2].map(|k| r[k] + m[k] / (4.0 * v))
     } else {
-        let (lo, hi) = mesh.bounds();
-        [0, 1, 2].map(|k| (lo[k] as f64 + hi[k] as f64) * 0.5)
+        r
     }
 }
 
@@ -201,8 +216,8 @@ fn cut_piece(
         match plane_split(piece, &plane, cut) {
             Ok(split) => {
                 if let (Some(b), Some(a)) = (split.below, split.above) {
-                    let mut out = split_islands(&b);
-                    out.extend(split_islands(&a));
+                    let mut out = into_islands(b);
+                    out.extend(into_islands(a));
                     return Ok(Some(out));
                 }
             }
@@ -271,7 +286,7 @@ pub fn fracture_planar(
 
     // Pieces are numbered in the order they are made; the number keys the random stream.
     let mut next_id = 1u64;
-    let mut queue: VecDeque<(u64, Mesh)> = split_islands(mesh)
+    let mut queue: VecDeque<(u64, Mesh)> = into_islands(mesh.clone())
         .into_iter()
         .map(|m| {
             next_id += 1;
