@@ -2,14 +2,11 @@
 # Set up the peer benchmarks in bench/peers. Idempotent: run it as often as you like.
 #   - three-pinata (Node >= 20): `npm ci` from package-lock.json, from the npm registry.
 #   - manifold3d (Python >= 3.11): `pip install -r requirements.txt`, from PyPI.
-# Environment: NPM_REGISTRY (default https://registry.npmjs.org/),
-#              PIP_INDEX (default https://pypi.org/simple), PYTHON (default python3),
-#              SKIP_PYTHON_PEER=1 to leave the Python peer out.
+# Both use the machine's configured registries. Environment: PYTHON (default python3),
+# SKIP_PYTHON_PEER=1 to leave the Python peer out.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")"
 
-NPM_REGISTRY="${NPM_REGISTRY:-https://registry.npmjs.org/}"
-PIP_INDEX="${PIP_INDEX:-https://pypi.org/simple}"
 PYTHON="${PYTHON:-python3}"
 
 if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
@@ -22,15 +19,13 @@ if [ "$node_major" -lt 20 ]; then
   exit 1
 fi
 
-echo "setup.sh: npm ci (three-pinata, three) from $NPM_REGISTRY" >&2
-npm ci --registry="$NPM_REGISTRY" --no-audit --no-fund --loglevel=error
+echo "setup.sh: npm ci (three-pinata, three)" >&2
+npm ci --no-audit --no-fund --loglevel=error
 
 if [ -f manifold.py ] && [ -f requirements.txt ] && [ "${SKIP_PYTHON_PEER:-0}" != "1" ]; then
   if command -v "$PYTHON" >/dev/null 2>&1; then
-    echo "setup.sh: $PYTHON -m pip install -r requirements.txt from $PIP_INDEX" >&2
-    # PIP_FIND_LINKS is cleared so that only the index above is used.
-    PIP_FIND_LINKS= "$PYTHON" -m pip install --disable-pip-version-check -q \
-      --index-url "$PIP_INDEX" -r requirements.txt
+    echo "setup.sh: $PYTHON -m pip install -r requirements.txt" >&2
+    "$PYTHON" -m pip install --disable-pip-version-check -q -r requirements.txt
   else
     echo "setup.sh: $PYTHON not found; skipping the manifold3d peer" >&2
   fi
