@@ -177,15 +177,9 @@ fn intersect(plane: &Plane, a: [f32; 3], b: [f32; 3]) -> CutPoint {
     }
 }
 
-/// Per-point sides and representative vertices of a mesh against a plane.
-struct Classified {
-    side: Vec<i8>,
-    rep: Vec<u32>,
-}
-
-/// Classifies every point; also returns each vertex's side. Vertices of one point have
-/// bit-identical positions, so they get the same side.
-fn classify(mesh: &Mesh, plane: &Plane) -> (Classified, Vec<i8>) {
+/// Each vertex's side of the plane, exactly. Vertices of one point have bit-identical
+/// positions, so they get the same side.
+fn classify(mesh: &Mesh, plane: &Plane) -> Vec<i8> {
     let mut vs: Vec<i8> = mesh
         .positions
         .iter()
@@ -196,24 +190,21 @@ fn classify(mesh: &Mesh, plane: &Plane) -> (Classified, Vec<i8>) {
             *s = plane.side(to64(p)) as i8;
         }
     }
-    let n = mesh.point_count as usize;
-    let mut side = vec![0i8; n];
-    let mut rep = vec![0u32; n];
-    for (v, (&p, &s)) in mesh.points.iter().zip(&vs).enumerate() {
-        side[p as usize] = s;
-        rep[p as usize] = v as u32;
-    }
-    (Classified { side, rep }, vs)
+    vs
 }
 
-/// The point-edge cut of `a–b`: computed from the lower point id, so that seam duplicates
-/// of one edge get bit-identical positions.
-fn point_cut(mesh: &Mesh, c: &Classified, plane: &Plane, pa: u32, pb: u32) -> CutPoint {
-    let (lo, hi) = if pa < pb { (pa, pb) } else { (pb, pa) };
+/// The cut of the edge between vertices `va` and `vb`: computed from the end with the
+/// lower point id, so that seam duplicates of one edge get bit-identical positions.
+fn point_cut(mesh: &Mesh, plane: &Plane, va: u32, vb: u32) -> CutPoint {
+    let (lo, hi) = if mesh.points[va as usize] < mesh.points[vb as usize] {
+        (va, vb)
+    } else {
+        (vb, va)
+    };
     intersect(
         plane,
-        mesh.positions[c.rep[lo as usize] as usize],
-        mesh.positions[c.rep[hi as usize] as usize],
+        mesh.positions[lo as usize],
+        mesh.positions[hi as usize],
     )
 }
 
@@ -237,19 +228,21 @@ fn near(x: [f32; 3], p: [f32; 3]) -> bool {
 /// Moves points onto the plane where a cut vertex would come within [`SNAP_ULPS`] of them
 /// (so no split makes a sliver that `f32` cannot represent); returns the
 /// triangles that still straddle the plane, and whether any point moved.
-fn snap(
-    mesh: &Mesh,
-    c: &mut Classified,
-    plane: &Plane,
-    mut crossing: Vec<u32>,
-) -> (Vec<u32>, bool) {
-    let mut any = false;
+fn snap(mesh: &Mesh, vs: &mut [i8], plane: &Plane, mut crossing: Vec<u32>) -> (Vec<u32>, bool) {
+    // Points moved onto the plane; a vertex's side is 0 if its point is here.
+    let mut moved: FastMap<u32, ()> = FastMap::default();
     loop {
         let mut changed = false;
         crossing.retain(|&t| {
             let tri = mesh.triangles[t as usize];
             let p = tri.map(|v| mesh.points[v as usize]);
-            let s = p.map(|q| c.side[q as usize]);
+            let s = [0, 1, 2].map(|k| {
+                if moved.contains_key(&p[k]) {
+                    0
+                } else {
+                    vs[tri[k] as usize]
+                }
+            });
             if !(s.contains(&1) && s.contains(&-1)) {
                 return false;
             }
@@ -257,7 +250,7 @@ fn snap(
             for (k, cut) in cuts.iter_mut().enumerate() {
                 let (a, b) = (k, (k + 1) % 3);
                 if s[a] * s[b] < 0 {
-                    let cp = point_cut(mesh, c, plane, p[a], p[b]);
+                    let cp = point_cut(mesh, plane, tri[a], tri[b]);
                     let (pa, pb) = (
                         mesh.positions[tri[a] as usize],
                         mesh.positions[tri[b] as usize],
@@ -275,7 +268,7 @@ fn snap(
                         (false, false) => None,
                     };
                     if let Some(e) = e {
-                        c.side[p[e] as usize] = 0;
+                        moved.insert(p[e], ());
                         changed = true;
                     }
                     *cut = Some(cp.position);
@@ -287,7 +280,7 @@ fn snap(
                 let prev = (k + 2) % 3;
                 if let (Some(x), Some(y)) = (cuts[k], cuts[prev]) {
                     if near(x, y) {
-                        c.side[p[k] as usize] = 0;
+                        moved.insert(p[k], ());
                         changed = true;
                     }
                 }
@@ -295,34 +288,125 @@ fn snap(
             true
         });
         if !changed {
-            return (crossing, any);
+            break;
         }
-        any = true;
     }
+    if !moved.is_empty() {
+        for (s, p) in vs.iter_mut().zip(&mesh.points) {
+            if moved.contains_key(p) {
+                *s = 0;
+            }
+        }
+    }
+    (crossing, !moved.is_empty())
 }
 
 /// The new vertices made on cut edges, shared by both pieces.
 struct CutVertices {
-    base: u32,
     position: Vec<[f32; 3]>,
     normal: Vec<[f32; 3]>,
     uv: Vec<[f32; 2]>,
     point: Vec<u32>,
 }
 
-/// What goes into one side's piece.
-#[derive(Default)]
-struct Side {
-    /// Input triangles kept whole.
-    whole: Vec<u32>,
-    /// Parts of split triangles, in combined indices (input vertices, then cut vertices),
-    /// with their material.
-    split: Vec<([u32; 3], u32)>,
+/// One side's piece under construction: its vertices are the input vertices on that side
+/// or on the plane (in input order), then every cut vertex; triangles are written
+/// straight into it as they are assigned.
+struct SideBuilder {
+    parts: MeshParts,
+    /// Input vertex → piece vertex (valid for the vertices this side holds).
+    remap: Vec<u32>,
+    /// Piece index of the first cut vertex.
+    cut_base: u32,
+    /// Global point (input points, then cut points) → piece point.
+    point_remap: Vec<u32>,
     /// Directed boundary segments of the cap (global point ids).
     segments: Vec<[u32; 2]>,
 }
 
-impl Side {
+impl SideBuilder {
+    /// `own` is -1 (below) or 1 (above); `triangles` a capacity hint.
+    fn new(
+        mesh: &Mesh,
+        vs: &[i8],
+        own: i8,
+        cuts: &CutVertices,
+        points: usize,
+        triangles: usize,
+    ) -> SideBuilder {
+        let mut remap = vec![0u32; mesh.positions.len()];
+        let mut sel: Vec<u32> = Vec::with_capacity(mesh.positions.len());
+        for (v, &s) in vs.iter().enumerate() {
+            if s == own || s == 0 {
+                remap[v] = sel.len() as u32;
+                sel.push(v as u32);
+            }
+        }
+        // Cap vertices come later: about one per cut vertex.
+        let nv = sel.len() + 2 * cuts.position.len();
+        let mut b = SideBuilder {
+            parts: MeshParts::with_capacity(mesh, nv, triangles),
+            remap,
+            cut_base: sel.len() as u32,
+            point_remap: vec![u32::MAX; points],
+            segments: Vec::new(),
+        };
+        b.parts
+            .positions
+            .extend(sel.iter().map(|&v| mesh.positions[v as usize]));
+        if let (Some(out), Some(inp)) = (&mut b.parts.normals, &mesh.normals) {
+            out.extend(sel.iter().map(|&v| inp[v as usize]));
+        }
+        if let (Some(out), Some(inp)) = (&mut b.parts.uvs, &mesh.uvs) {
+            out.extend(sel.iter().map(|&v| inp[v as usize]));
+        }
+        for &v in &sel {
+            let pt = b.point(mesh.points[v as usize]);
+            b.parts.points.push(pt);
+        }
+        for k in 0..cuts.position.len() {
+            let pt = b.point(cuts.point[k]);
+            let n = cuts.normal.get(k).copied().unwrap_or_default();
+            let uv = cuts.uv.get(k).copied().unwrap_or_default();
+            b.parts.push_vertex(cuts.position[k], n, uv, pt);
+        }
+        b
+    }
+
+    #[inline]
+    fn point(&mut self, global: u32) -> u32 {
+        let slot = &mut self.point_remap[global as usize];
+        if *slot == u32::MAX {
+            *slot = self.parts.point_count;
+            self.parts.point_count += 1;
+        }
+        *slot
+    }
+
+    /// Adds an input triangle whole.
+    #[inline]
+    fn whole(&mut self, tri: [u32; 3], material: u32) {
+        self.parts
+            .triangles
+            .push(tri.map(|v| self.remap[v as usize]));
+        self.parts.materials.push(material);
+    }
+
+    /// Adds part of a split triangle, in combined indices (input vertices below `base`,
+    /// then cut vertices).
+    #[inline]
+    fn split(&mut self, tri: [u32; 3], base: u32, material: u32) {
+        let t = tri.map(|v| {
+            if v < base {
+                self.remap[v as usize]
+            } else {
+                self.cut_base + (v - base)
+            }
+        });
+        self.parts.triangles.push(t);
+        self.parts.materials.push(material);
+    }
+
     /// The cap boundary: segments with opposite pairs cancelled, sorted.
     fn boundary(&self) -> Result<Vec<[u32; 2]>, CutError> {
         let mut net: FastMap<u64, i32> = FastMap::default();
@@ -345,155 +429,26 @@ impl Side {
     }
 }
 
-/// Builds one piece: the input vertices it uses (in input order), then every cut
-/// vertex, then its cap.
-struct PieceBuilder {
-    parts: MeshParts,
-    /// Global point (input points, then cut points) → piece point.
-    point_remap: Vec<u32>,
-}
-
-impl PieceBuilder {
-    #[inline]
-    fn point(&mut self, global: u32) -> u32 {
-        let slot = &mut self.point_remap[global as usize];
-        if *slot == u32::MAX {
-            *slot = self.parts.point_count;
-            self.parts.point_count += 1;
-        }
-        *slot
-    }
-}
-
-/// `vs` are the vertices' sides: a vertex off the plane belongs to its side, one on it
-/// to each side whose triangles use it (`used`).
-fn build_side(
-    mesh: &Mesh,
-    cuts: &CutVertices,
-    vs: &[i8],
-    used: &[u8],
-    bit: u8,
-    side: &Side,
-    points: usize,
-) -> PieceBuilder {
-    // The input vertices this side uses, in input order, gathered buffer by buffer.
-    let mut remap = vec![0u32; mesh.positions.len()];
-    let mut sel: Vec<u32> = Vec::with_capacity(mesh.positions.len() / 2 + 16);
-    let own: i8 = if bit == 1 { -1 } else { 1 };
-    for (v, (&u, &s)) in used.iter().zip(vs).enumerate() {
-        if s == own || u & bit != 0 {
-            remap[v] = sel.len() as u32;
-            sel.push(v as u32);
-        }
-    }
-    let nv = sel.len() + cuts.position.len();
-    let nt = side.whole.len() + side.split.len();
-    let mut b = PieceBuilder {
-        parts: MeshParts::with_capacity(mesh, nv, nt),
-        point_remap: vec![u32::MAX; points],
-    };
-    b.parts
-        .positions
-        .extend(sel.iter().map(|&v| mesh.positions[v as usize]));
-    if let (Some(out), Some(inp)) = (&mut b.parts.normals, &mesh.normals) {
-        out.extend(sel.iter().map(|&v| inp[v as usize]));
-    }
-    if let (Some(out), Some(inp)) = (&mut b.parts.uvs, &mesh.uvs) {
-        out.extend(sel.iter().map(|&v| inp[v as usize]));
-    }
-    for &v in &sel {
-        let pt = b.point(mesh.points[v as usize]);
-        b.parts.points.push(pt);
-    }
-    let cut_base = b.parts.positions.len() as u32;
-    for k in 0..cuts.position.len() {
-        let pt = b.point(cuts.point[k]);
-        let n = cuts.normal.get(k).copied().unwrap_or_default();
-        let uv = cuts.uv.get(k).copied().unwrap_or_default();
-        b.parts.push_vertex(cuts.position[k], n, uv, pt);
-    }
-    b.parts.triangles.extend(
-        side.whole
-            .iter()
-            .map(|&t| mesh.triangles[t as usize].map(|v| remap[v as usize])),
-    );
-    b.parts
-        .materials
-        .extend(side.whole.iter().map(|&t| mesh.materials[t as usize]));
-    for &(tri, mat) in &side.split {
-        b.parts.triangles.push(tri.map(|v| {
-            if v < cuts.base {
-                remap[v as usize]
-            } else {
-                cut_base + (v - cuts.base)
-            }
-        }));
-        b.parts.materials.push(mat);
-    }
-    b
-}
-
-/// Bit of a side in a triangle's side mask.
+/// Bit of a side in a triangle's side mask: 1 below, 2 on, 4 above.
 #[inline]
 fn side_bit(s: i8) -> u8 {
     1u8 << (s + 1) as u8
 }
 
-/// Puts every triangle that does not straddle the plane on its side (marking its
-/// on-plane vertices in `used`: bit 1 below, bit 2 above; and recording its on-plane
-/// edges as cap segments), and lists the straddling ones in `crossing`.
-fn assign_whole(
-    mesh: &Mesh,
-    plane: &Plane,
-    vs: &[i8],
-    used: &mut [u8],
-    below: &mut Side,
-    above: &mut Side,
-    crossing: &mut Vec<u32>,
-) {
-    below.whole.reserve(mesh.triangles.len());
-    above.whole.reserve(mesh.triangles.len());
-    for (t, &tri) in mesh.triangles.iter().enumerate() {
-        let s = tri.map(|v| vs[v as usize]);
-        let mask = side_bit(s[0]) | side_bit(s[1]) | side_bit(s[2]);
-        if mask & 5 == 5 {
-            crossing.push(t as u32);
-            continue;
-        }
-        let to_below = if mask & 1 != 0 {
-            true
-        } else if mask & 4 != 0 {
-            false
-        } else {
-            // Coplanar face: it bounds the piece its normal points away from.
-            let q = tri.map(|v| to64(mesh.positions[v as usize]));
-            let reach = (0..3)
-                .map(|k| (q[1][k] - q[0][k]).abs() + (q[2][k] - q[0][k]).abs())
-                .fold(f64::MIN_POSITIVE, f64::max);
-            let up = plane::add(q[0], plane::scale(plane.normal(), reach));
-            predicates::orient3d(q[0], q[1], q[2], up) != Sign::Negative
-        };
-        let (side, bit) = if to_below {
-            (&mut *below, 1)
-        } else {
-            (&mut *above, 2)
-        };
-        side.whole.push(t as u32);
-        if mask & 2 != 0 {
-            // Vertices off the plane belong to their side anyway; mark those on it.
-            for &v in &tri {
-                used[v as usize] |= bit;
-            }
-            let p = tri.map(|v| mesh.points[v as usize]);
-            for k in 0..3 {
-                let (a, b) = (k, (k + 1) % 3);
-                if s[a] == 0 && s[b] == 0 {
-                    side.segments
-                        .push(if to_below { [p[b], p[a]] } else { [p[a], p[b]] });
-                }
-            }
-        }
-    }
+#[inline]
+fn mask_of(vs: &[i8], tri: [u32; 3]) -> u8 {
+    side_bit(vs[tri[0] as usize]) | side_bit(vs[tri[1] as usize]) | side_bit(vs[tri[2] as usize])
+}
+
+/// Whether a face lying in the plane goes below: it bounds the piece its normal points
+/// away from (a face facing up is the top of the piece below).
+fn coplanar_goes_below(mesh: &Mesh, plane: &Plane, tri: [u32; 3]) -> bool {
+    let q = tri.map(|v| to64(mesh.positions[v as usize]));
+    let reach = (0..3)
+        .map(|k| (q[1][k] - q[0][k]).abs() + (q[2][k] - q[0][k]).abs())
+        .fold(f64::MIN_POSITIVE, f64::max);
+    let up = plane::add(q[0], plane::scale(plane.normal(), reach));
+    predicates::orient3d(q[0], q[1], q[2], up) != Sign::Negative
 }
 
 /// Splits a closed, consistently oriented mesh by `plane`.
@@ -510,7 +465,7 @@ fn assign_whole(
 /// closed, consistently oriented, edge-manifold and free of degenerate triangles (see
 /// [`crate::check_closed`]).
 pub fn plane_split(mesh: &Mesh, plane: &Plane, options: &CutOptions) -> Result<Split, CutError> {
-    let (mut c, mut vs) = classify(mesh, plane);
+    let mut vs = classify(mesh, plane);
     let any_above = vs.contains(&1);
     let any_below = vs.contains(&-1);
     if !any_below || !any_above {
@@ -528,39 +483,22 @@ pub fn plane_split(mesh: &Mesh, plane: &Plane, options: &CutOptions) -> Result<S
         });
     }
 
-    let mut used = vec![0u8; mesh.positions.len()];
-    let mut below = Side::default();
-    let mut above = Side::default();
+    // The straddling triangles, and how many triangles each side will get.
     let mut crossing = Vec::new();
-    assign_whole(
-        mesh,
-        plane,
-        &vs,
-        &mut used,
-        &mut below,
-        &mut above,
-        &mut crossing,
-    );
-    let (crossing, snapped) = snap(mesh, &mut c, plane, crossing);
-    if snapped {
-        // Rare: a point moved onto the plane, so redo the whole-triangle pass.
-        for (s, &p) in vs.iter_mut().zip(&mesh.points) {
-            *s = c.side[p as usize];
+    let mut count = [0usize; 8];
+    for (t, &tri) in mesh.triangles.iter().enumerate() {
+        let m = mask_of(&vs, tri);
+        count[m as usize] += 1;
+        if m & 5 == 5 {
+            crossing.push(t as u32);
         }
-        used.fill(0);
-        below = Side::default();
-        above = Side::default();
-        let mut again = Vec::new();
-        assign_whole(
-            mesh, plane, &vs, &mut used, &mut below, &mut above, &mut again,
-        );
-        debug_assert_eq!(again, crossing);
     }
+    let (crossing, snapped) = snap(mesh, &mut vs, plane, crossing);
+    let on_plane = count[2] + count[3] + count[6] + count[7] > 0 || snapped;
 
     // Cut vertices: one point per crossed point edge, one vertex per crossed vertex edge.
     let base = mesh.positions.len() as u32;
     let mut cuts = CutVertices {
-        base,
         position: Vec::with_capacity(crossing.len()),
         normal: Vec::new(),
         uv: Vec::new(),
@@ -588,7 +526,7 @@ pub fn plane_split(mesh: &Mesh, plane: &Plane, options: &CutOptions) -> Result<S
             }
             let (pa, pb) = (mesh.points[va as usize], mesh.points[vb as usize]);
             let (gp, cp) = *point_edges.entry(edge_key(pa, pb)).or_insert_with(|| {
-                let cp = point_cut(mesh, &c, plane, pa, pb);
+                let cp = point_cut(mesh, plane, va, vb);
                 next_point += 1;
                 (next_point - 1, cp)
             });
@@ -619,6 +557,38 @@ pub fn plane_split(mesh: &Mesh, plane: &Plane, options: &CutOptions) -> Result<S
         cut_point_pos[(gp - mesh.point_count) as usize] = cp.position;
     }
 
+    let points = next_point as usize;
+    // Whole triangles, split parts, and about one cap triangle per boundary segment.
+    let hint = |own: usize| count[own] + count[own | 2] + count[2] + 4 * crossing.len();
+    let mut below = SideBuilder::new(mesh, &vs, -1, &cuts, points, hint(1));
+    let mut above = SideBuilder::new(mesh, &vs, 1, &cuts, points, hint(4));
+    for (t, &tri) in mesh.triangles.iter().enumerate() {
+        let mask = mask_of(&vs, tri);
+        if mask & 5 == 5 {
+            continue;
+        }
+        let to_below = if mask & 1 != 0 {
+            true
+        } else if mask & 4 != 0 {
+            false
+        } else {
+            coplanar_goes_below(mesh, plane, tri)
+        };
+        let side = if to_below { &mut below } else { &mut above };
+        side.whole(tri, mesh.materials[t]);
+        if mask & 2 != 0 {
+            let s = tri.map(|v| vs[v as usize]);
+            let p = tri.map(|v| mesh.points[v as usize]);
+            for k in 0..3 {
+                let (a, b) = (k, (k + 1) % 3);
+                if s[a] == 0 && s[b] == 0 {
+                    side.segments
+                        .push(if to_below { [p[b], p[a]] } else { [p[a], p[b]] });
+                }
+            }
+        }
+    }
+
     // Split the straddling triangles.
     for (&t, &tc) in crossing.iter().zip(&tri_cuts) {
         let tri = mesh.triangles[t as usize];
@@ -632,14 +602,6 @@ pub fn plane_split(mesh: &Mesh, plane: &Plane, options: &CutOptions) -> Result<S
                 cuts.point[(v - base) as usize]
             }
         };
-        let mut put = |side: &mut Side, bit: u8, t: [u32; 3]| {
-            for &v in &t {
-                if v < base {
-                    used[v as usize] |= bit;
-                }
-            }
-            side.split.push((t, mat));
-        };
         if let Some(o) = (0..3).find(|&k| s[k] == 0) {
             // One vertex on the plane, the other two on opposite sides.
             let (pk, qk) = ((o + 1) % 3, (o + 2) % 3);
@@ -648,12 +610,12 @@ pub fn plane_split(mesh: &Mesh, plane: &Plane, options: &CutOptions) -> Result<S
             let (tp, tq) = ([vo, vp, x], [vo, x, vq]);
             let (px, po) = (point_of(x), p[o]);
             let seg = if s[pk] > 0 {
-                put(&mut above, 2, tp);
-                put(&mut below, 1, tq);
+                above.split(tp, base, mat);
+                below.split(tq, base, mat);
                 [px, po]
             } else {
-                put(&mut below, 1, tp);
-                put(&mut above, 2, tq);
+                below.split(tp, base, mat);
+                above.split(tq, base, mat);
                 [po, px]
             };
             above.segments.push(seg);
@@ -685,14 +647,14 @@ pub fn plane_split(mesh: &Mesh, plane: &Plane, options: &CutOptions) -> Result<S
             };
             let (px, py) = (point_of(x), point_of(y));
             let seg = if s[l] > 0 {
-                put(&mut above, 2, [vl, x, y]);
-                put(&mut below, 1, quad[0]);
-                put(&mut below, 1, quad[1]);
+                above.split([vl, x, y], base, mat);
+                below.split(quad[0], base, mat);
+                below.split(quad[1], base, mat);
                 [px, py]
             } else {
-                put(&mut below, 1, [vl, x, y]);
-                put(&mut above, 2, quad[0]);
-                put(&mut above, 2, quad[1]);
+                below.split([vl, x, y], base, mat);
+                above.split(quad[0], base, mat);
+                above.split(quad[1], base, mat);
                 [py, px]
             };
             above.segments.push(seg);
@@ -700,52 +662,51 @@ pub fn plane_split(mesh: &Mesh, plane: &Plane, options: &CutOptions) -> Result<S
         }
     }
 
-    let points = next_point as usize;
-    let mut below_piece = build_side(mesh, &cuts, &vs, &used, 1, &below, points);
-    let mut above_piece = build_side(mesh, &cuts, &vs, &used, 2, &above, points);
-
     if let Some(cap) = options.caps {
+        // Input points on the cap lie on the plane: find a vertex of each (rare).
+        let mut on_vertex: FastMap<u32, u32> = FastMap::default();
+        if on_plane {
+            for (v, &s) in vs.iter().enumerate() {
+                if s == 0 {
+                    on_vertex.insert(mesh.points[v], v as u32);
+                }
+            }
+        }
         let point_pos = |g: u32| -> [f32; 3] {
             if g < mesh.point_count {
-                mesh.positions[c.rep[g as usize] as usize]
+                let v = on_vertex.get(&g).copied().unwrap_or(0);
+                mesh.positions[v as usize]
             } else {
                 cut_point_pos[(g - mesh.point_count) as usize]
             }
         };
         let lower = below.boundary()?;
         let upper = above.boundary()?;
-        let lower_tris = triangulate_cap(&lower, plane, &point_pos)?;
-        let upper_tris = if upper == lower {
+        // One triangulation serves both sides unless on-plane faces make them differ.
+        let lower_cap = triangulate_cap(&lower, plane, &point_pos)?;
+        let upper_cap = if upper == lower {
             None
         } else {
             Some(triangulate_cap(&upper, plane, &point_pos)?)
         };
-        add_cap(
-            &mut below_piece,
-            &lower,
-            &lower_tris,
-            plane,
-            &cap,
-            &point_pos,
-            false,
-        );
-        let (useg, utris) = match &upper_tris {
-            Some(t) => (&upper, t),
-            None => (&lower, &lower_tris),
-        };
-        add_cap(&mut above_piece, useg, utris, plane, &cap, &point_pos, true);
+        add_cap(&mut below, &lower_cap, plane, &cap, &point_pos, false);
+        let upper_cap = upper_cap.as_ref().unwrap_or(&lower_cap);
+        add_cap(&mut above, upper_cap, plane, &cap, &point_pos, true);
     }
 
-    let finish = |b: PieceBuilder| {
+    let finish = |b: SideBuilder| {
         if b.parts.triangles.is_empty() {
             None
+        } else if on_plane {
+            // Vertices on the plane went to both sides; drop those a side does not use.
+            Some(b.parts.finish_compact())
         } else {
             Some(b.parts.finish())
         }
     };
     let split = Split {
-        below: finish(below_piece),
-        above: finish(above_piece),
+        below: finish(below),
+        above: finish(above),
     };
     // A valid input must give closed pieces: anything else is a bug here.
     #[cfg(debug_assertions)]
@@ -760,16 +721,25 @@ pub fn plane_split(mesh: &Mesh, plane: &Plane, options: &CutOptions) -> Result<S
     Ok(split)
 }
 
+/// A triangulated cap: its points (global ids, sorted) and its triangles as indices into
+/// them, counter-clockwise seen from above the plane.
+struct Cap {
+    ids: Vec<u32>,
+    tris: Vec<[u32; 3]>,
+}
+
 /// Triangulates a cap from its directed boundary segments (interior on the left seen from
-/// above the plane); returns triangles as indices into the sorted unique point list of
-/// `segments`, counter-clockwise seen from above.
+/// above the plane).
 fn triangulate_cap(
     segments: &[[u32; 2]],
     plane: &Plane,
     point_pos: &impl Fn(u32) -> [f32; 3],
-) -> Result<Vec<[u32; 3]>, CutError> {
+) -> Result<Cap, CutError> {
     if segments.is_empty() {
-        return Ok(Vec::new());
+        return Ok(Cap {
+            ids: Vec::new(),
+            tris: Vec::new(),
+        });
     }
     let (ids, local) = local_points(segments);
     // Every point must have as many segments leaving as arriving.
@@ -823,7 +793,7 @@ fn triangulate_cap(
     if let Some(i) = used.iter().position(|&u| !u) {
         return Err(CutError::DegenerateCap { point: ids[i] });
     }
-    Ok(tris)
+    Ok(Cap { ids, tris })
 }
 
 /// Sorted unique point ids of `segments`, and the segments in local indices.
@@ -839,18 +809,17 @@ fn local_points(segments: &[[u32; 2]]) -> (Vec<u32>, Vec<[u32; 2]>) {
 }
 
 fn add_cap(
-    piece: &mut PieceBuilder,
-    segments: &[[u32; 2]],
-    tris: &[[u32; 3]],
+    piece: &mut SideBuilder,
+    triangulated: &Cap,
     plane: &Plane,
     cap: &CapOptions,
     point_pos: &impl Fn(u32) -> [f32; 3],
     flip: bool,
 ) {
+    let Cap { ids, tris } = triangulated;
     if tris.is_empty() {
         return;
     }
-    let (ids, _) = local_points(segments);
     let n = plane.normal();
     let sign = if flip { -1.0 } else { 1.0 };
     let normal = [
@@ -859,7 +828,7 @@ fn add_cap(
         (n[2] * sign) as f32,
     ];
     let first = piece.parts.positions.len() as u32;
-    for &g in &ids {
+    for &g in ids {
         let p = point_pos(g);
         let uv = plane.planar_uv(to64(p));
         let uv = [

@@ -6,7 +6,7 @@
 //! duplicate triangles, then closes every hole of at most `max_hole_edges` edges: the
 //! hole's loop is projected on its Newell plane and triangulated by the constrained
 //! Delaunay triangulation, or, if that projection folds over, fanned from its centroid.
-//! It never moves an existing vertex.
+//! It never moves an existing vertex, and drops vertices that no triangle uses.
 
 use crate::cdt;
 use crate::invariants::is_degenerate;
@@ -164,7 +164,10 @@ fn close_holes(mesh: &Mesh, max_edges: usize, mut report: RepairReport) -> (Mesh
     let (loops, stray) = boundary_loops(mesh);
     if loops.is_empty() {
         report.holes_left += usize::from(stray > 0);
-        return (mesh.clone(), report);
+        return (
+            mesh.extract(&(0..mesh.triangles.len() as u32).collect::<Vec<_>>()),
+            report,
+        );
     }
     // A representative vertex and material per point.
     let mut rep = vec![u32::MAX; mesh.point_count()];
@@ -245,7 +248,7 @@ fn close_holes(mesh: &Mesh, max_edges: usize, mut report: RepairReport) -> (Mesh
         report.holes_closed += 1;
     }
     report.holes_left += usize::from(stray > 0);
-    (parts.finish(), report)
+    (parts.finish_compact(), report)
 }
 
 /// Triangulates a hole loop (counter-clockwise about `normal`) in its plane; `None` if the

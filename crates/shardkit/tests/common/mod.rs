@@ -178,11 +178,16 @@ pub fn cut_and_check_allowing_self_intersection(
 
 pub fn check_pieces(mesh: &Mesh, pieces: &[Mesh], what: &str, plane: &Plane) {
     let v0 = volume(mesh);
+    let input_all_used = all_vertices_used(mesh);
     let mut total = 0.0;
     for (i, p) in pieces.iter().enumerate() {
         check_closed(p)
             .unwrap_or_else(|e| panic!("{what}: piece {i} not closed: {e} (plane {plane:?})"));
         check_degenerate(p).unwrap_or_else(|e| panic!("{what}: piece {i}: {e} (plane {plane:?})"));
+        assert!(
+            !input_all_used || all_vertices_used(p),
+            "{what}: piece {i} has unused vertices"
+        );
         // Re-weld by exact position: the topology must not change, so no two cut
         // vertices that should meet differ in position (no crack), and no two points share
         // a position.
@@ -275,4 +280,15 @@ pub fn inside_samples(mesh: &Mesh, n: usize, rng: &mut Rng) -> Vec<[f64; 3]> {
         }
     }
     out
+}
+
+/// Whether every vertex is used by some triangle.
+pub fn all_vertices_used(m: &Mesh) -> bool {
+    let mut referenced = vec![false; m.vertex_count()];
+    for t in m.triangles() {
+        for &v in t {
+            referenced[v as usize] = true;
+        }
+    }
+    referenced.iter().all(|&r| r)
 }
