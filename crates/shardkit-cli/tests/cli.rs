@@ -54,8 +54,10 @@ fn slice_builtin_writes_valid_pieces_as_json() {
     assert_eq!(text.lines().filter(|l| l.starts_with("o ")).count(), 2);
 }
 
+/// Used to break: the README's main job wrote to `out/`, which a fresh clone lacks, and
+/// failed with "No such file or directory".
 #[test]
-fn output_directories_are_created() {
+fn issue_main_job_output_directory_missing() {
     let out = out_dir("nested").join("a/b/c/pieces.obj");
     let _ = std::fs::remove_dir_all(out_dir("nested").join("a"));
     let o = shardkit(&["slice", "builtin:cube", "-o", out.to_str().unwrap()]);

@@ -75,11 +75,14 @@ fn open_mesh_is_reported_and_its_cut_is_an_error() {
     assert!(s.below.is_some() && s.above.is_some());
 }
 
+/// Also guards a fixed bug: the repaired cube kept the vertex its removed triangle had
+/// used, and every piece cut from it carried that unused vertex.
 #[test]
 fn repair_closes_the_open_cube_which_then_cuts_cleanly() {
     let m = open_cube();
     let (fixed, report) = repair(&m, &RepairOptions::default()).unwrap();
     assert_eq!(report.holes_closed, 1);
+    assert!(common::all_vertices_used(&fixed));
     check_closed(&fixed).unwrap();
     check_degenerate(&fixed).unwrap();
     let mut rng = Rng(7);
