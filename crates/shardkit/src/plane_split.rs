@@ -325,15 +325,9 @@ struct SideBuilder {
 }
 
 impl SideBuilder {
-    /// `own` is -1 (below) or 1 (above); `triangles` a capacity hint.
-    fn new(
-        mesh: &Mesh,
-        vs: &[i8],
-        own: i8,
-        cuts: &CutVertices,
-        points: usize,
-        triangles: usize,
-    ) -> SideBuilder {
+    /// The side holding the input vertices on side `own` (-1 below, 1 above) or on the
+    /// plane; `triangles` is a capacity hint.
+    fn new(mesh: &Mesh, vs: &[i8], own: i8, triangles: usize) -> SideBuilder {
         let mut remap = vec![0u32; mesh.positions.len()];
         let mut sel: Vec<u32> = Vec::with_capacity(mesh.positions.len());
         for (v, &s) in vs.iter().enumerate() {
@@ -342,13 +336,13 @@ impl SideBuilder {
                 sel.push(v as u32);
             }
         }
-        // Cap vertices come later: about one per cut vertex.
-        let nv = sel.len() + 2 * cuts.position.len();
+        // Cut and cap vertices come later: a few per thousand, budget for them.
+        let nv = sel.len() + sel.len() / 16 + 64;
         let mut b = SideBuilder {
             parts: MeshParts::with_capacity(mesh, nv, triangles),
             remap,
             cut_base: sel.len() as u32,
-            point_remap: vec![u32::MAX; points],
+            point_remap: vec![u32::MAX; mesh.point_count as usize],
             segments: Vec::new(),
         };
         b.parts
@@ -364,13 +358,19 @@ impl SideBuilder {
             let pt = b.point(mesh.points[v as usize]);
             b.parts.points.push(pt);
         }
+        b
+    }
+
+    /// Appends every cut vertex (they follow the input vertices, from `cut_base` on).
+    fn add_cut_vertices(&mut self, cuts: &CutVertices, points: usize) {
+        debug_assert_eq!(self.parts.positions.len() as u32, self.cut_base);
+        self.point_remap.resize(points, u32::MAX);
         for k in 0..cuts.position.len() {
-            let pt = b.point(cuts.point[k]);
+            let pt = self.point(cuts.point[k]);
             let n = cuts.normal.get(k).copied().unwrap_or_default();
             let uv = cuts.uv.get(k).copied().unwrap_or_default();
-            b.parts.push_vertex(cuts.position[k], n, uv, pt);
+            self.parts.push_vertex(cuts.position[k], n, uv, pt);
         }
-        b
     }
 
     #[inline]
@@ -451,6 +451,46 @@ fn coplanar_goes_below(mesh: &Mesh, plane: &Plane, tri: [u32; 3]) -> bool {
     predicates::orient3d(q[0], q[1], q[2], up) != Sign::Negative
 }
 
+/// Puts each triangle that does not straddle the plane into its side (a face lying in
+/// the plane into the side it bounds), recording on-plane edges as cap segments. Returns
+/// both sides and the straddling triangles.
+fn assign(mesh: &Mesh, plane: &Plane, vs: &[i8]) -> (SideBuilder, SideBuilder, Vec<u32>) {
+    let n = mesh.triangles.len();
+    let below_share = vs.iter().filter(|&&s| s <= 0).count() as f64 / vs.len().max(1) as f64;
+    let hint = |share: f64| (n as f64 * share) as usize + n / 16 + 64;
+    let mut below = SideBuilder::new(mesh, vs, -1, hint(below_share));
+    let mut above = SideBuilder::new(mesh, vs, 1, hint(1.0 - below_share));
+    let mut crossing = Vec::new();
+    for (t, &tri) in mesh.triangles.iter().enumerate() {
+        let mask = mask_of(vs, tri);
+        if mask & 5 == 5 {
+            crossing.push(t as u32);
+            continue;
+        }
+        let to_below = if mask & 1 != 0 {
+            true
+        } else if mask & 4 != 0 {
+            false
+        } else {
+            coplanar_goes_below(mesh, plane, tri)
+        };
+        let side = if to_below { &mut below } else { &mut above };
+        side.whole(tri, mesh.materials[t]);
+        if mask & 2 != 0 {
+            let s = tri.map(|v| vs[v as usize]);
+            let p = tri.map(|v| mesh.points[v as usize]);
+            for k in 0..3 {
+                let (a, b) = (k, (k + 1) % 3);
+                if s[a] == 0 && s[b] == 0 {
+                    side.segments
+                        .push(if to_below { [p[b], p[a]] } else { [p[a], p[b]] });
+                }
+            }
+        }
+    }
+    (below, above, crossing)
+}
+
 /// Splits a closed, consistently oriented mesh by `plane`.
 ///
 /// Returns the part below and the part above, each closed by a cap (unless
@@ -483,18 +523,17 @@ pub fn plane_split(mesh: &Mesh, plane: &Plane, options: &CutOptions) -> Result<S
         });
     }
 
-    // The straddling triangles, and how many triangles each side will get.
-    let mut crossing = Vec::new();
-    let mut count = [0usize; 8];
-    for (t, &tri) in mesh.triangles.iter().enumerate() {
-        let m = mask_of(&vs, tri);
-        count[m as usize] += 1;
-        if m & 5 == 5 {
-            crossing.push(t as u32);
-        }
-    }
+    // Each side takes its whole triangles at once; the straddling ones are listed. If a
+    // point then has to move onto the plane (rare), the pass is made again.
+    let (mut below, mut above, crossing) = assign(mesh, plane, &vs);
     let (crossing, snapped) = snap(mesh, &mut vs, plane, crossing);
-    let on_plane = count[2] + count[3] + count[6] + count[7] > 0 || snapped;
+    if snapped {
+        let again = assign(mesh, plane, &vs);
+        debug_assert_eq!(again.2, crossing);
+        (below, above) = (again.0, again.1);
+    }
+    // Vertices on the plane go to both sides, and their points may be on the cap.
+    let on_plane = vs.contains(&0);
 
     // Cut vertices: one point per crossed point edge, one vertex per crossed vertex edge.
     let base = mesh.positions.len() as u32;
@@ -558,36 +597,8 @@ pub fn plane_split(mesh: &Mesh, plane: &Plane, options: &CutOptions) -> Result<S
     }
 
     let points = next_point as usize;
-    // Whole triangles, split parts, and about one cap triangle per boundary segment.
-    let hint = |own: usize| count[own] + count[own | 2] + count[2] + 4 * crossing.len();
-    let mut below = SideBuilder::new(mesh, &vs, -1, &cuts, points, hint(1));
-    let mut above = SideBuilder::new(mesh, &vs, 1, &cuts, points, hint(4));
-    for (t, &tri) in mesh.triangles.iter().enumerate() {
-        let mask = mask_of(&vs, tri);
-        if mask & 5 == 5 {
-            continue;
-        }
-        let to_below = if mask & 1 != 0 {
-            true
-        } else if mask & 4 != 0 {
-            false
-        } else {
-            coplanar_goes_below(mesh, plane, tri)
-        };
-        let side = if to_below { &mut below } else { &mut above };
-        side.whole(tri, mesh.materials[t]);
-        if mask & 2 != 0 {
-            let s = tri.map(|v| vs[v as usize]);
-            let p = tri.map(|v| mesh.points[v as usize]);
-            for k in 0..3 {
-                let (a, b) = (k, (k + 1) % 3);
-                if s[a] == 0 && s[b] == 0 {
-                    side.segments
-                        .push(if to_below { [p[b], p[a]] } else { [p[a], p[b]] });
-                }
-            }
-        }
-    }
+    below.add_cut_vertices(&cuts, points);
+    above.add_cut_vertices(&cuts, points);
 
     // Split the straddling triangles.
     for (&t, &tc) in crossing.iter().zip(&tri_cuts) {
