@@ -52,6 +52,8 @@
 //! large, and those visit many sites.
 
 use std::fmt;
+pub static STATS: [std::sync::atomic::AtomicUsize; 4] = [const { std::sync::atomic::AtomicUsize::new(0) }; 4];
+fn st(k: usize) { STATS[k].fetch_add(1, std::sync::atomic::Ordering::Relaxed); }
 
 /// Corners within this many box extents (largest side) of a plane count as on it.
 const TOL_REL: f64 = 1e-12;
@@ -444,6 +446,7 @@ fn build_cell(
     i: usize,
     excl: &[usize],
 ) -> Result<VoronoiCell, VoronoiError> {
+    st(1);
     let s = ctx.sites[i];
     poly.reset_box(sub(ctx.bmin, s), sub(ctx.bmax, s));
     let grid = &ctx.grid;
@@ -461,6 +464,7 @@ fn build_cell(
         let Some(b) = offset(home, side, step.d, grid.n) else {
             continue;
         };
+        STATS[3].fetch_add(poly.fv.len(), std::sync::atomic::Ordering::Relaxed);
         for &j in grid.sites_in(b) {
             visit(ctx, poly, i, j as usize, excl, &mut bound2)?;
         }
@@ -521,6 +525,7 @@ fn visit(
     excl: &[usize],
     bound2: &mut f64,
 ) -> Result<(), VoronoiError> {
+    st(0);
     if j == i || (!excl.is_empty() && excl.binary_search(&j).is_ok()) {
         return Ok(());
     }
@@ -544,10 +549,13 @@ fn visit(
     if ub <= c {
         return Ok(());
     }
+    st(1);
     let t = ctx.tol * d2.sqrt();
     for scale in RETRY_SCALES {
         match poly.cut(r, c, t * scale, j) {
             Ok(true) => {
+                st(2);
+                
                 *bound2 = poly.bound2(ctx.tol);
                 return Ok(());
             }
@@ -774,11 +782,13 @@ impl Poly {
             let m = vs.len();
             if !has_in {
                 // The face goes; its edges lying on the plane border the new face.
-                for k in 0..m {
-                    let (a, b) = (vs[k] as usize, vs[(k + 1) % m] as usize);
+                let mut a = vs[m - 1] as usize;
+                for &b in vs {
+                    let b = b as usize;
                     if s.cls[a] == ON && s.cls[b] == ON {
                         s.segs.push((s.remap[a], s.remap[b]));
                     }
+                    a = b;
                 }
                 continue;
             }
@@ -787,9 +797,12 @@ impl Poly {
             };
             let first = s.fv.len();
             let mut entry = u32::MAX;
-            for k in 0..m {
-                let a = vs[(start + k) % m] as usize;
-                let b = vs[(start + k + 1) % m] as usize;
+            let mut ia = start;
+            for _ in 0..m {
+                let ib = if ia + 1 == m { 0 } else { ia + 1 };
+                let a = vs[ia] as usize;
+                let b = vs[ib] as usize;
+                ia = ib;
                 let (ca, cb) = (s.cls[a], s.cls[b]);
                 if ca != OUT {
                     s.fv.push(s.remap[a]);

@@ -1,0 +1,528 @@
+//! `thesis-table`: reproduces the results of the thesis (section 6) on the four Stanford
+//! Bunny sizes — fracture time, total vertices and total triangles for 1 to 400
+//! fragments — with shardkit, and in the same run with the peers that run here
+//! (three-pinata under Node, manifold3d under Python; see `bench/peers`), printing the
+//! ratio. It writes the tables as Markdown beside the thesis's counts, and the thesis's
+//! Figure 6.2 (time against pieces, one line per size) as SVG.
+//!
+//! Each shardkit case runs in a child process of its own, so that its peak resident
+//! memory is its own: the working memory of a fracture (peak, less the memory after
+//! loading, less the output meshes) is reported against the output's size.
+//!
+//! ```sh
+//! cargo run --release -p shardkit-bench -- [--meshes DIR] [--sizes reduced,small,medium,large]
+//!     [--pieces 1,10,50,100,200,400] [--repeat 5] [--peers] [--out DIR]
+//! ```
+
+use serde_json::{json, Value};
+use shardkit::{fracture_planar, Mesh, MeshBuffers, PlanarOptions};
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+use std::time::Instant;
+
+const SIZES: [(&str, &str); 4] = [
+    ("reduced", "Reduced"),
+    ("small", "Small"),
+    ("medium", "Medium"),
+    ("large", "Large"),
+];
+const PIECES: [usize; 6] = [1, 10, 50, 100, 200, 400];
+/// The thesis's total vertices over all fragments (section 6), by size and pieces.
+const THESIS_VERTICES: [[u64; 6]; 4] = [
+    [22_688, 31_723, 54_926, 67_694, 108_478, 163_241],
+    [20_569, 37_607, 69_218, 98_404, 158_111, 236_891],
+    [40_552, 65_535, 105_768, 150_476, 223_624, 346_164],
+    [158_505, 196_506, 265_881, 347_452, 458_298, 646_530],
+];
+/// The thesis's total triangles; `*` marks cells the summary flags as copying slips.
+const THESIS_TRIANGLES: [[&str; 6]; 4] = [
+    ["8,754", "13,870", "26,962", "34,036", "56,886", "87,458"],
+    ["35,032", "44,724", "62,610", "79,058", "112,738", "156,962"],
+    [
+        "70,064", "84,284", "107,118", "132,434", "473,784*", "242,874",
+    ],
+    [
+        "280,256", "301,928", "341,524", "387,736", "458,298*", "646,530*",
+    ],
+];
+
+struct Args {
+    meshes: PathBuf,
+    sizes: Vec<String>,
+    pieces: Vec<usize>,
+    repeat: usize,
+    peers: bool,
+    out: PathBuf,
+    child: Option<(PathBuf, usize)>,
+}
+
+fn repo_root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn parse_args() -> Result<Args, String> {
+    let mut a = Args {
+        meshes: repo_root().join("../shared/meshes"),
+        sizes: SIZES.iter().map(|s| s.0.to_string()).collect(),
+        pieces: PIECES.to_vec(),
+        repeat: 5,
+        peers: false,
+        out: repo_root().join("target/thesis-table"),
+        child: None,
+    };
+    let mut it = std::env::args().skip(1);
+    let mut child_mesh = None;
+    let mut child_pieces = None;
+    while let Some(k) = it.next() {
+        let mut val = || it.next().ok_or_else(|| format!("{k} needs a value"));
+        match k.as_str() {
+            "--meshes" => a.meshes = PathBuf::from(val()?),
+            "--sizes" => a.sizes = val()?.split(',').map(str::to_string).collect(),
+            "--pieces" => {
+                a.pieces = val()?
+                    .split(',')
+                    .map(|x| x.parse().map_err(|e| format!("--pieces {x}: {e}")))
+                    .collect::<Result<_, _>>()?
+            }
+            "--repeat" => a.repeat = val()?.parse().map_err(|e| format!("--repeat: {e}"))?,
+            "--peers" => a.peers = true,
+            "--out" => a.out = PathBuf::from(val()?),
+            "--child-mesh" => child_mesh = Some(PathBuf::from(val()?)),
+            "--child-pieces" => child_pieces = Some(val()?.parse().map_err(|e| format!("{e}"))?),
+            "--bench" => {} // passed by `cargo bench`
+            other => return Err(format!("unknown argument {other}")),
+        }
+    }
+    if let (Some(m), Some(p)) = (child_mesh, child_pieces) {
+        a.child = Some((m, p));
+    }
+    if a.repeat == 0 {
+        return Err("--repeat must be at least 1".into());
+    }
+    Ok(a)
+}
+
+fn load(path: &Path) -> Result<Mesh, String> {
+    let (models, _) = tobj::load_obj(
+        path,
+        &tobj::LoadOptions {
+            single_index: true,
+            triangulate: true,
+            ..Default::default()
+        },
+    )
+    .map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut b = MeshBuffers::default();
+    for m in &models {
+        let base = b.positions.len() as u32;
+        b.positions
+            .extend(m.mesh.positions.chunks_exact(3).map(|c| [c[0], c[1], c[2]]));
+        b.indices.extend(m.mesh.indices.iter().map(|i| i + base));
+    }
+    Mesh::from_buffers(b).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// A value from /proc/self/status in KiB (Linux), or 0 elsewhere.
+fn status_kib(key: &str) -> u64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with(key))
+                .and_then(|l| l.split_whitespace().nth(1)?.parse().ok())
+        })
+        .unwrap_or(0)
+}
+
+fn mesh_bytes(m: &Mesh) -> u64 {
+    let v = m.vertex_count() as u64;
+    let mut b = v * (12 + 4) + m.triangle_count() as u64 * (12 + 4);
+    if m.normals().is_some() {
+        b += v * 12;
+    }
+    if m.uvs().is_some() {
+        b += v * 8;
+    }
+    b
+}
+
+/// One case, in this (child) process: prints one JSON line.
+fn run_case(mesh_path: &Path, pieces: usize, repeat: usize) -> Result<(), String> {
+    let mesh = load(mesh_path)?;
+    let opts = PlanarOptions {
+        pieces,
+        seed: 1,
+        ..Default::default()
+    };
+    let before = status_kib("VmRSS:");
+    let t = Instant::now();
+    let frags = fracture_planar(&mesh, &opts).map_err(|e| e.to_string())?;
+    let first = t.elapsed().as_secs_f64() * 1e3;
+    let peak = status_kib("VmHWM:");
+    let out_bytes: u64 = frags.iter().map(|f| mesh_bytes(&f.mesh)).sum();
+    let mut times = vec![first];
+    for _ in 1..repeat {
+        let t = Instant::now();
+        let f = fracture_planar(&mesh, &opts).map_err(|e| e.to_string())?;
+        times.push(t.elapsed().as_secs_f64() * 1e3);
+        std::hint::black_box(f);
+    }
+    times.sort_by(f64::total_cmp);
+    let working_kib = peak.saturating_sub(before).saturating_sub(out_bytes / 1024);
+    let line = json!({
+        "peer": "shardkit",
+        "method": "planar",
+        "pieces": pieces,
+        "median_ms": times[times.len() / 2],
+        "min_ms": times[0],
+        "fragments": frags.len(),
+        "vertices": frags.iter().map(|f| f.mesh.vertex_count()).sum::<usize>(),
+        "positions": frags.iter().map(|f| f.mesh.point_count()).sum::<usize>(),
+        "triangles": frags.iter().map(|f| f.mesh.triangle_count()).sum::<usize>(),
+        "max_rss_kb": peak,
+        "rss_before_kb": before,
+        "output_kib": out_bytes / 1024,
+        "working_kib": working_kib,
+    });
+    println!("{line}");
+    Ok(())
+}
+
+fn spawn_case(mesh: &Path, pieces: usize, repeat: usize) -> Value {
+    let exe = std::env::current_exe().unwrap_or_else(|_| PathBuf::from("thesis-table"));
+    let out = Command::new(exe)
+        .args(["--child-mesh", &mesh.display().to_string()])
+        .args(["--child-pieces", &pieces.to_string()])
+        .args(["--repeat", &repeat.to_string()])
+        .output();
+    match out {
+        Ok(o) if o.status.success() => String::from_utf8_lossy(&o.stdout)
+            .lines()
+            .last()
+            .and_then(|l| serde_json::from_str(l).ok())
+            .unwrap_or_else(|| json!({"error": "no output"})),
+        Ok(o) => json!({"error": String::from_utf8_lossy(&o.stderr).trim().to_string()}),
+        Err(e) => json!({"error": e.to_string()}),
+    }
+}
+
+/// Runs a peer script; returns its JSON lines keyed by (mesh size, pieces).
+fn run_peer(cmd: &mut Command, what: &str) -> BTreeMap<(String, usize), Value> {
+    let mut map = BTreeMap::new();
+    match cmd.output() {
+        Ok(o) => {
+            for l in String::from_utf8_lossy(&o.stdout).lines() {
+                let Ok(v) = serde_json::from_str::<Value>(l) else {
+                    continue;
+                };
+                let (Some(mesh), Some(p)) = (v["mesh"].as_str(), v["pieces"].as_u64()) else {
+                    continue;
+                };
+                let size = mesh.trim_start_matches("bunny-").to_string();
+                map.insert((size, p as usize), v);
+            }
+            if map.is_empty() {
+                eprintln!(
+                    "{what}: no results ({})",
+                    String::from_utf8_lossy(&o.stderr).trim()
+                );
+            }
+        }
+        Err(e) => eprintln!("{what}: not run: {e}"),
+    }
+    map
+}
+
+fn ms(v: &Value) -> Option<f64> {
+    v.get("median_ms").and_then(Value::as_f64)
+}
+
+fn cell(v: Option<&Value>) -> String {
+    match v {
+        Some(v) if v.get("error").is_some() => "error".into(),
+        Some(v) => ms(v).map_or("—".into(), |m| format!("{m:.1}")),
+        None => "—".into(),
+    }
+}
+
+fn ratio(peer: Option<&Value>, ours: &Value) -> String {
+    match (peer.and_then(ms), ms(ours)) {
+        (Some(p), Some(o)) if o > 0.0 => format!("{:.0}×", p / o),
+        _ => "—".into(),
+    }
+}
+
+fn svg(
+    results: &BTreeMap<(String, usize), Value>,
+    pinata: &BTreeMap<(String, usize), Value>,
+    sizes: &[String],
+    pieces: &[usize],
+) -> String {
+    let (w, h, m) = (720.0, 440.0, 60.0);
+    let all: Vec<f64> = results
+        .values()
+        .chain(pinata.values())
+        .filter_map(ms)
+        .filter(|&x| x > 0.0)
+        .collect();
+    let (lo, hi) = (
+        all.iter()
+            .cloned()
+            .fold(f64::INFINITY, f64::min)
+            .max(1e-3)
+            .log10()
+            .floor(),
+        all.iter()
+            .cloned()
+            .fold(0.0, f64::max)
+            .max(1e-2)
+            .log10()
+            .ceil(),
+    );
+    let pmax = *pieces.iter().max().unwrap_or(&1) as f64;
+    let x = |p: usize| m + (w - 2.0 * m) * (p as f64) / pmax;
+    let y = |t: f64| h - m - (h - 2.0 * m) * ((t.max(1e-3).log10() - lo) / (hi - lo).max(1.0));
+    let colors = ["#1b9e77", "#d95f02", "#7570b3", "#e7298a"];
+    let mut s = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{}\" y=\"20\" text-anchor=\"middle\">Fracture time against pieces (thesis Fig. 6.2): shardkit solid, three-pinata dashed</text>\n",
+        w / 2.0
+    );
+    let _ = writeln!(
+        s,
+        "<line x1=\"{m}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"black\"/>",
+        h - m,
+        w - m,
+        h - m
+    );
+    let _ = writeln!(
+        s,
+        "<line x1=\"{m}\" y1=\"{m}\" x2=\"{m}\" y2=\"{}\" stroke=\"black\"/>",
+        h - m
+    );
+    for &p in pieces {
+        let _ = writeln!(
+            s,
+            "<text x=\"{:.1}\" y=\"{}\" text-anchor=\"middle\">{p}</text>",
+            x(p),
+            h - m + 16.0
+        );
+    }
+    let mut e = lo;
+    while e <= hi {
+        let t = 10f64.powf(e);
+        let _ = writeln!(
+            s,
+            "<text x=\"{}\" y=\"{:.1}\" text-anchor=\"end\">{t} ms</text>",
+            m - 4.0,
+            y(t) + 4.0
+        );
+        let _ = writeln!(
+            s,
+            "<line x1=\"{m}\" y1=\"{0:.1}\" x2=\"{1}\" y2=\"{0:.1}\" stroke=\"#ddd\"/>",
+            y(t),
+            w - m
+        );
+        e += 1.0;
+    }
+    let _ = writeln!(
+        s,
+        "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">pieces</text>",
+        w / 2.0,
+        h - 20.0
+    );
+    for (i, size) in sizes.iter().enumerate() {
+        let c = colors[i % colors.len()];
+        for (map, dash) in [(results, ""), (pinata, " stroke-dasharray=\"6 4\"")] {
+            let pts: Vec<String> = pieces
+                .iter()
+                .filter_map(|&p| {
+                    map.get(&(size.clone(), p))
+                        .and_then(ms)
+                        .map(|t| format!("{:.1},{:.1}", x(p), y(t)))
+                })
+                .collect();
+            if pts.len() > 1 {
+                let _ = writeln!(s, "<polyline points=\"{}\" fill=\"none\" stroke=\"{c}\" stroke-width=\"2\"{dash}/>", pts.join(" "));
+            }
+        }
+        let _ = writeln!(
+            s,
+            "<text x=\"{}\" y=\"{}\" fill=\"{c}\">{size}</text>",
+            w - m + 4.0,
+            m + 16.0 * i as f64
+        );
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
+fn main() -> ExitCode {
+    let args = match parse_args() {
+        Ok(a) => a,
+        Err(e) => {
+            eprintln!("thesis-table: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    if let Some((mesh, pieces)) = &args.child {
+        return match run_case(mesh, *pieces, args.repeat) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("{e}");
+                ExitCode::from(1)
+            }
+        };
+    }
+    if !args.meshes.is_dir() {
+        println!(
+            "SKIP: {} is absent: no bunny to fracture",
+            args.meshes.display()
+        );
+        return ExitCode::SUCCESS;
+    }
+    let mut ours = BTreeMap::new();
+    for size in &args.sizes {
+        let path = args.meshes.join(format!("bunny-{size}.obj"));
+        if !path.is_file() {
+            eprintln!("SKIP: {} absent", path.display());
+            continue;
+        }
+        for &p in &args.pieces {
+            let v = spawn_case(&path, p, args.repeat);
+            eprintln!("shardkit bunny-{size} {p}: {v}");
+            ours.insert((size.clone(), p), v);
+        }
+    }
+    let list = |v: &[usize]| {
+        v.iter()
+            .map(|p| p.to_string())
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    let (mut pinata, mut manifold) = (BTreeMap::new(), BTreeMap::new());
+    if args.peers {
+        let peers = repo_root().join("bench/peers");
+        pinata = run_peer(
+            Command::new("node")
+                .arg(peers.join("three-pinata.mjs"))
+                .args(["--meshes", &args.meshes.display().to_string()])
+                .args(["--sizes", &args.sizes.join(",")])
+                .args(["--pieces", &list(&args.pieces)])
+                .args(["--methods", "simple", "--repeat", "3"]),
+            "three-pinata",
+        );
+        manifold = run_peer(
+            Command::new("python3")
+                .arg(peers.join("manifold.py"))
+                .args(["--meshes", &args.meshes.display().to_string()])
+                .args(["--sizes", &args.sizes.join(",")])
+                .args(["--pieces", &list(&args.pieces)])
+                .args(["--repeat", "3"]),
+            "manifold3d",
+        );
+    }
+
+    let mut md = String::from("# Planar fracture of the thesis bunnies\n\n");
+    md.push_str(
+        "Median time (ms) over the repeats; ratio = peer time / shardkit time, same run.\n\n",
+    );
+    md.push_str("| mesh | pieces | shardkit ms | three-pinata ms | ratio | manifold3d ms | ratio | fragments | peak RSS MiB | working / output |\n|---|---|---|---|---|---|---|---|---|---|\n");
+    for ((size, p), v) in &ours {
+        let key = (size.clone(), *p);
+        let work = match (v["working_kib"].as_f64(), v["output_kib"].as_f64()) {
+            (Some(w), Some(o)) if o > 0.0 => format!("{:.2}", w / o),
+            _ => "—".into(),
+        };
+        let _ = writeln!(
+            md,
+            "| bunny-{size} | {p} | {} | {} | {} | {} | {} | {} | {:.1} | {work} |",
+            cell(Some(v)),
+            cell(pinata.get(&key)),
+            ratio(pinata.get(&key), v),
+            cell(manifold.get(&key)),
+            ratio(manifold.get(&key), v),
+            v["fragments"],
+            v["max_rss_kb"].as_f64().unwrap_or(0.0) / 1024.0,
+        );
+    }
+    md.push_str("\n## Total vertices over all fragments: render vertices (unique positions) vs the thesis\n\n| mesh |");
+    for p in &args.pieces {
+        let _ = write!(md, " {p} |");
+    }
+    md.push_str("\n|---|");
+    md.push_str(&"---|".repeat(args.pieces.len()));
+    md.push('\n');
+    for (si, (size, label)) in SIZES.iter().enumerate() {
+        if !args.sizes.iter().any(|s| s == size) {
+            continue;
+        }
+        let _ = write!(md, "| {label} |");
+        for p in &args.pieces {
+            let th = PIECES
+                .iter()
+                .position(|q| q == p)
+                .map(|i| THESIS_VERTICES[si][i].to_string());
+            let v = ours.get(&(size.to_string(), *p));
+            let _ = write!(
+                md,
+                " {} ({}) vs {} |",
+                v.map_or("—".into(), |v| v["vertices"].to_string()),
+                v.map_or("—".into(), |v| v["positions"].to_string()),
+                th.unwrap_or("—".into())
+            );
+        }
+        md.push('\n');
+    }
+    md.push_str(
+        "\n## Total triangles over all fragments vs the thesis (* flagged as slips)\n\n| mesh |",
+    );
+    for p in &args.pieces {
+        let _ = write!(md, " {p} |");
+    }
+    md.push_str("\n|---|");
+    md.push_str(&"---|".repeat(args.pieces.len()));
+    md.push('\n');
+    for (si, (size, label)) in SIZES.iter().enumerate() {
+        if !args.sizes.iter().any(|s| s == size) {
+            continue;
+        }
+        let _ = write!(md, "| {label} |");
+        for p in &args.pieces {
+            let th = PIECES
+                .iter()
+                .position(|q| q == p)
+                .map(|i| THESIS_TRIANGLES[si][i]);
+            let v = ours.get(&(size.to_string(), *p));
+            let _ = write!(
+                md,
+                " {} vs {} |",
+                v.map_or("—".into(), |v| v["triangles"].to_string()),
+                th.unwrap_or("—")
+            );
+        }
+        md.push('\n');
+    }
+    println!("{md}");
+    if let Err(e) = std::fs::create_dir_all(&args.out)
+        .and_then(|()| std::fs::write(args.out.join("thesis-table.md"), &md))
+        .and_then(|()| {
+            std::fs::write(
+                args.out.join("figure-6-2.svg"),
+                svg(&ours, &pinata, &args.sizes, &args.pieces),
+            )
+        })
+    {
+        eprintln!("thesis-table: cannot write {}: {e}", args.out.display());
+        return ExitCode::from(1);
+    }
+    println!(
+        "wrote {}/thesis-table.md and figure-6-2.svg",
+        args.out.display()
+    );
+    if ours.values().any(|v| v.get("error").is_some()) {
+        return ExitCode::from(1);
+    }
+    ExitCode::SUCCESS
+}
