@@ -18,7 +18,8 @@ use crate::islands::into_islands;
 use crate::mass_properties::{mass_properties, MassProperties};
 use crate::mesh::Mesh;
 use crate::plane::Plane;
-use crate::plane_split::{plane_split, CapOptions, CutError, CutOptions};
+use crate::plane_split::plane_split_traced;
+use crate::plane_split::{CapOptions, CutError, CutOptions};
 use std::collections::VecDeque;
 use std::fmt;
 
@@ -185,14 +186,43 @@ fn centroid(mesh: &Mesh) -> [f64; 3] {
     }
 }
 
+/// A piece in the queue: its number (which keys its random stream), its mesh, and whether
+/// it is known to be a topological sphere (connected, genus 0).
+struct Piece {
+    id: u64,
+    mesh: Mesh,
+    sphere: bool,
+}
+
+/// Whether a connected closed mesh is a topological sphere: Euler characteristic
+/// `P − E + T = P − T/2 = 2` (every edge is shared by two triangles).
+fn euler_is_two(mesh: &Mesh) -> bool {
+    2 * mesh.point_count() == mesh.triangle_count() + 4
+}
+
+/// A side of a cut as pieces: split into islands, unless the piece was a sphere cut along
+/// one simple loop, whose sides are spheres again (checked by their Euler characteristic).
+fn side_parts(side: Mesh, sphere: bool, single_loop: bool) -> Vec<(Mesh, bool)> {
+    if sphere && single_loop && euler_is_two(&side) {
+        return vec![(side, true)];
+    }
+    into_islands(side)
+        .into_iter()
+        .map(|m| {
+            let s = euler_is_two(&m);
+            (m, s)
+        })
+        .collect()
+}
+
 /// Cuts one piece in two (or more, with islands), trying new planes where one misses.
 /// `None` when no plane cuts it (for example a piece too thin to split in `f32`).
 fn cut_piece(
-    piece: &Mesh,
+    piece: &Piece,
     options: &PlanarOptions,
-    stream: u64,
     cut: &CutOptions,
-) -> Result<Option<Vec<Mesh>>, CutError> {
+) -> Result<Option<Vec<(Mesh, bool)>>, CutError> {
+    let (stream, sphere, piece) = (piece.id, piece.sphere, &piece.mesh);
     let mut rng = SplitMix64::new(options.seed, stream);
     let mask = match options.normals {
         Normals::Random => [true; 3],
@@ -213,11 +243,11 @@ fn cut_piece(
         let Ok(plane) = Plane::new(origin, normal) else {
             continue;
         };
-        match plane_split(piece, &plane, cut) {
-            Ok(split) => {
+        match plane_split_traced(piece, &plane, cut) {
+            Ok((split, trace)) => {
                 if let (Some(b), Some(a)) = (split.below, split.above) {
-                    let mut out = into_islands(b);
-                    out.extend(into_islands(a));
+                    let mut out = side_parts(b, sphere, trace.single_loop);
+                    out.extend(side_parts(a, sphere, trace.single_loop));
                     return Ok(Some(out));
                 }
             }
@@ -231,14 +261,11 @@ fn cut_piece(
 /// Cuts one round of pieces; each uses only its own random stream, so the order of the
 /// work does not change the result.
 fn cut_round(
-    round: &[(u64, Mesh)],
+    round: &[Piece],
     options: &PlanarOptions,
     cut: &CutOptions,
-) -> Vec<Result<Option<Vec<Mesh>>, CutError>> {
-    round
-        .iter()
-        .map(|(id, m)| cut_piece(m, options, *id, cut))
-        .collect()
+) -> Vec<Result<Option<Vec<(Mesh, bool)>>, CutError>> {
+    round.iter().map(|p| cut_piece(p, options, cut)).collect()
 }
 
 /// Breaks a closed mesh into at least `options.pieces` closed fragments by repeated plane
@@ -286,40 +313,47 @@ pub fn fracture_planar(
 
     // Pieces are numbered in the order they are made; the number keys the random stream.
     let mut next_id = 1u64;
-    let mut queue: VecDeque<(u64, Mesh)> = into_islands(mesh.clone())
-        .into_iter()
-        .map(|m| {
-            next_id += 1;
-            (next_id - 1, m)
-        })
-        .collect();
-    let mut done: Vec<(u64, Mesh)> = Vec::new();
+    let mut queue: VecDeque<Piece> = VecDeque::new();
+    for m in into_islands(mesh.clone()) {
+        let sphere = euler_is_two(&m);
+        queue.push_back(Piece {
+            id: next_id,
+            mesh: m,
+            sphere,
+        });
+        next_id += 1;
+    }
+    let mut done: Vec<Piece> = Vec::new();
     while queue.len() + done.len() < options.pieces && !queue.is_empty() {
         // One round: cut as many front pieces as fragments are still missing.
         let want = (options.pieces - queue.len() - done.len()).min(queue.len());
-        let round: Vec<(u64, Mesh)> = queue.drain(..want).collect();
+        let round: Vec<Piece> = queue.drain(..want).collect();
         let results = cut_round(&round, options, &cut);
-        for ((id, piece), result) in round.into_iter().zip(results) {
+        for (piece, result) in round.into_iter().zip(results) {
             match result.map_err(FractureError::Cut)? {
                 Some(parts) => {
-                    for p in parts {
-                        queue.push_back((next_id, p));
+                    for (mesh, sphere) in parts {
+                        queue.push_back(Piece {
+                            id: next_id,
+                            mesh,
+                            sphere,
+                        });
                         next_id += 1;
                     }
                 }
                 // It cannot be cut: it is final.
-                None => done.push((id, piece)),
+                None => done.push(piece),
             }
         }
     }
-    let mut all: Vec<(u64, Mesh)> = done;
+    let mut all: Vec<Piece> = done;
     all.extend(queue);
-    all.sort_by_key(|(id, _)| *id);
+    all.sort_by_key(|p| p.id);
     Ok(all
         .into_iter()
-        .map(|(_, m)| Fragment {
-            mass: mass_properties(&m),
-            mesh: m,
+        .map(|p| Fragment {
+            mass: mass_properties(&p.mesh),
+            mesh: p.mesh,
         })
         .collect())
 }

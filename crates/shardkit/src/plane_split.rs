@@ -505,12 +505,57 @@ fn assign(mesh: &Mesh, plane: &Plane, vs: &[i8]) -> (SideBuilder, SideBuilder, V
 /// closed, consistently oriented, edge-manifold and free of degenerate triangles (see
 /// [`crate::check_closed`]).
 pub fn plane_split(mesh: &Mesh, plane: &Plane, options: &CutOptions) -> Result<Split, CutError> {
+    plane_split_traced(mesh, plane, options).map(|(split, _)| split)
+}
+
+/// What a cut learned about the cut's topology.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) struct CutTrace {
+    /// No vertex lies on the plane and the cut's boundary is one simple loop. On a
+    /// connected piece of genus 0 (a topological sphere) both sides are then spheres
+    /// again, by the Jordan curve theorem: no islands to look for.
+    pub single_loop: bool,
+}
+
+/// Whether the directed segments form exactly one simple cycle.
+fn is_single_loop(segments: &[[u32; 2]]) -> bool {
+    if segments.len() < 3 {
+        return false;
+    }
+    let mut next: FastMap<u32, u32> = FastMap::default();
+    next.reserve(segments.len());
+    for &[a, b] in segments {
+        if next.insert(a, b).is_some() {
+            return false; // two segments leave one point: loops touch there
+        }
+    }
+    let start = segments[0][0];
+    let mut at = start;
+    for step in 1..=segments.len() {
+        match next.get(&at) {
+            Some(&n) => at = n,
+            None => return false,
+        }
+        if at == start {
+            return step == segments.len();
+        }
+    }
+    false
+}
+
+/// [`plane_split`], also reporting what it saw of the cut's topology.
+pub(crate) fn plane_split_traced(
+    mesh: &Mesh,
+    plane: &Plane,
+    options: &CutOptions,
+) -> Result<(Split, CutTrace), CutError> {
+    let mut trace = CutTrace::default();
     let mut vs = classify(mesh, plane);
     let any_above = vs.contains(&1);
     let any_below = vs.contains(&-1);
     if !any_below || !any_above {
         let whole = Some(mesh.clone());
-        return Ok(if any_below {
+        let split = if any_below {
             Split {
                 below: whole,
                 above: None,
@@ -520,7 +565,8 @@ pub fn plane_split(mesh: &Mesh, plane: &Plane, options: &CutOptions) -> Result<S
                 below: None,
                 above: whole,
             }
-        });
+        };
+        return Ok((split, trace));
     }
 
     // Each side takes its whole triangles at once; the straddling ones are listed. If a
@@ -693,6 +739,7 @@ pub fn plane_split(mesh: &Mesh, plane: &Plane, options: &CutOptions) -> Result<S
         };
         let lower = below.boundary()?;
         let upper = above.boundary()?;
+        trace.single_loop = !on_plane && is_single_loop(&lower);
         // One triangulation serves both sides unless on-plane faces make them differ.
         let lower_cap = triangulate_cap(&lower, plane, &point_pos)?;
         let upper_cap = if upper == lower {
@@ -729,7 +776,7 @@ pub fn plane_split(mesh: &Mesh, plane: &Plane, options: &CutOptions) -> Result<S
             debug_assert_eq!(crate::invariants::check_closed(piece), Ok(()));
         }
     }
-    Ok(split)
+    Ok((split, trace))
 }
 
 /// A triangulated cap: its points (global ids, sorted) and its triangles as indices into
