@@ -215,13 +215,13 @@ fn side_parts(side: Mesh, sphere: bool, single_loop: bool) -> Vec<(Mesh, bool)> 
         .collect()
 }
 
+/// The pieces a cut makes, each with whether it is a topological sphere; `None` when the
+/// piece could not be cut.
+type CutResult = Result<Option<Vec<(Mesh, bool)>>, CutError>;
+
 /// Cuts one piece in two (or more, with islands), trying new planes where one misses.
 /// `None` when no plane cuts it (for example a piece too thin to split in `f32`).
-fn cut_piece(
-    piece: &Piece,
-    options: &PlanarOptions,
-    cut: &CutOptions,
-) -> Result<Option<Vec<(Mesh, bool)>>, CutError> {
+fn cut_piece(piece: &Piece, options: &PlanarOptions, cut: &CutOptions) -> CutResult {
     let (stream, sphere, piece) = (piece.id, piece.sphere, &piece.mesh);
     let mut rng = SplitMix64::new(options.seed, stream);
     let mask = match options.normals {
@@ -260,11 +260,7 @@ fn cut_piece(
 
 /// Cuts one round of pieces; each uses only its own random stream, so the order of the
 /// work does not change the result.
-fn cut_round(
-    round: &[Piece],
-    options: &PlanarOptions,
-    cut: &CutOptions,
-) -> Vec<Result<Option<Vec<(Mesh, bool)>>, CutError>> {
+fn cut_round(round: &[Piece], options: &PlanarOptions, cut: &CutOptions) -> Vec<CutResult> {
     round.iter().map(|p| cut_piece(p, options, cut)).collect()
 }
 

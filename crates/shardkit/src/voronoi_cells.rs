@@ -628,19 +628,26 @@ fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
 const IN: u8 = 0;
 const ON: u8 = 1;
 const OUT: u8 = 2;
+/// Plan entry of a face that a cut removes.
+const REMOVE: u32 = u32::MAX;
 
-/// A convex polyhedron in coordinates relative to its site: corners, and faces as
+/// A convex polyhedron in coordinates relative to its site: corner slots, and faces as
 /// corner cycles (counter-clockwise from outside) with a neighbour label each.
+///
+/// A cut rebuilds only the faces that hold an outside corner. Freed corner slots are
+/// parked at the origin (the site, strictly inside every cutting plane, so never
+/// outside) and reused for new corners; faces live in a pool of vectors, the first `nf`
+/// of them in use.
 #[derive(Default)]
 struct Poly {
     pos: Vec<[f64; 3]>,
-    /// Face `f` is `fv[fo[f]..fo[f + 1]]`.
-    fo: Vec<u32>,
-    fv: Vec<u32>,
-    fl: Vec<usize>,
+    free: Vec<u32>,
+    faces: Vec<Vec<u32>>,
+    labels: Vec<usize>,
+    nf: usize,
     /// Largest squared corner distance from the site.
     r2: f64,
-    /// Bounding box of the corners.
+    /// Bounding box of the corners (and of the origin).
     lo: [f64; 3],
     hi: [f64; 3],
     s: Scratch,
@@ -651,22 +658,24 @@ struct Poly {
 struct Scratch {
     d: Vec<f64>,
     cls: Vec<u8>,
-    remap: Vec<u32>,
-    pos: Vec<[f64; 3]>,
-    fo: Vec<u32>,
-    fv: Vec<u32>,
-    fl: Vec<usize>,
+    outs: Vec<u32>,
+    /// Slots given to new corners by the cut under way.
+    taken: Vec<u32>,
     /// Cut edges: (inside corner, outside corner, new corner).
     edges: Vec<(u32, u32, u32)>,
     /// Directed edges of the new face.
     segs: Vec<(u32, u32)>,
     ring: Vec<u32>,
-    used: Vec<bool>,
+    /// (face, index into `stage` or `REMOVE`) for every face the cut changes.
+    plan: Vec<(u32, u32)>,
+    stage: Vec<Vec<u32>>,
+    mark: Vec<bool>,
 }
 
 impl Poly {
     fn reset_box(&mut self, lo: [f64; 3], hi: [f64; 3]) {
         self.pos.clear();
+        self.free.clear();
         for v in 0..8 {
             self.pos.push([
                 if v & 1 == 0 { lo[0] } else { hi[0] },
@@ -682,22 +691,23 @@ impl Poly {
             [0, 2, 3, 1],
             [4, 5, 7, 6],
         ];
-        self.fo.clear();
-        self.fv.clear();
-        self.fl.clear();
-        self.fo.push(0);
-        for f in FACES {
-            self.fv.extend_from_slice(&f);
-            self.fo.push(self.fv.len() as u32);
-            self.fl.push(WALL);
+        while self.faces.len() < FACES.len() {
+            self.faces.push(Vec::new());
+            self.labels.push(WALL);
         }
+        for (f, corners) in FACES.iter().enumerate() {
+            self.faces[f].clear();
+            self.faces[f].extend_from_slice(corners);
+            self.labels[f] = WALL;
+        }
+        self.nf = FACES.len();
         self.update_bounds();
     }
 
     fn update_bounds(&mut self) {
         let mut r2 = 0.0f64;
-        let mut lo = [f64::INFINITY; 3];
-        let mut hi = [f64::NEG_INFINITY; 3];
+        let mut lo = [0.0f64; 3];
+        let mut hi = [0.0f64; 3];
         for p in &self.pos {
             r2 = r2.max(dot(*p, *p));
             for k in 0..3 {
@@ -718,18 +728,25 @@ impl Poly {
 
     /// Keeps the part with `n · x <= c` (corners within `tol` of the plane count as on it);
     /// the new face gets `label`. `Ok(false)`: nothing was outside. `Err`: the classes do
-    /// not give one closed convex cell; the polyhedron is left unchanged.
+    /// not give one closed cell; the polyhedron is left unchanged.
     fn cut(&mut self, n: [f64; 3], c: f64, tol: f64, label: usize) -> Result<bool, ()> {
         let Poly {
-            pos, fo, fv, fl, s, ..
+            pos,
+            free,
+            faces,
+            labels,
+            nf,
+            s,
+            ..
         } = self;
         s.d.clear();
         s.cls.clear();
-        let (mut nin, mut nout, mut non) = (0usize, 0usize, 0usize);
-        for p in pos.iter() {
+        s.outs.clear();
+        let (mut nin, mut non) = (0usize, 0usize);
+        for (v, p) in pos.iter().enumerate() {
             let dv = n[0] * p[0] + n[1] * p[1] + n[2] * p[2] - c;
             let k = if dv > tol {
-                nout += 1;
+                s.outs.push(v as u32);
                 OUT
             } else if dv < -tol {
                 nin += 1;
@@ -741,30 +758,19 @@ impl Poly {
             s.d.push(dv);
             s.cls.push(k);
         }
-        if nout == 0 {
+        if s.outs.is_empty() {
             return Ok(false);
         }
         if nin == 0 {
             return Err(());
         }
-        s.remap.clear();
-        s.pos.clear();
-        for (v, p) in pos.iter().enumerate() {
-            if s.cls[v] == OUT {
-                s.remap.push(u32::MAX);
-            } else {
-                s.remap.push(s.pos.len() as u32);
-                s.pos.push(*p);
-            }
-        }
-        s.fo.clear();
-        s.fv.clear();
-        s.fl.clear();
+        s.taken.clear();
         s.edges.clear();
         s.segs.clear();
-        s.fo.push(0);
-        for f in 0..fl.len() {
-            let vs = &fv[fo[f] as usize..fo[f + 1] as usize];
+        s.plan.clear();
+        let mut staged = 0usize;
+        let mut ok = true;
+        for (f, vs) in faces[..*nf].iter().enumerate() {
             let (mut has_in, mut has_out) = (false, false);
             for &v in vs {
                 match s.cls[v as usize] {
@@ -774,9 +780,6 @@ impl Poly {
                 }
             }
             if has_in && !has_out {
-                s.fv.extend(vs.iter().map(|&v| s.remap[v as usize]));
-                s.fo.push(s.fv.len() as u32);
-                s.fl.push(fl[f]);
                 continue;
             }
             let m = vs.len();
@@ -786,107 +789,144 @@ impl Poly {
                 for &b in vs {
                     let b = b as usize;
                     if s.cls[a] == ON && s.cls[b] == ON {
-                        s.segs.push((s.remap[a], s.remap[b]));
+                        s.segs.push((a as u32, b as u32));
                     }
                     a = b;
                 }
+                s.plan.push((f as u32, REMOVE));
                 continue;
             }
             let Some(start) = vs.iter().position(|&v| s.cls[v as usize] != OUT) else {
-                return Err(());
+                ok = false;
+                break;
             };
-            let first = s.fv.len();
+            if s.stage.len() == staged {
+                s.stage.push(Vec::new());
+            }
+            let mut out = std::mem::take(&mut s.stage[staged]);
+            out.clear();
             let mut entry = u32::MAX;
             let mut ia = start;
             for _ in 0..m {
                 let ib = if ia + 1 == m { 0 } else { ia + 1 };
-                let a = vs[ia] as usize;
-                let b = vs[ib] as usize;
+                let (a, b) = (vs[ia], vs[ib]);
                 ia = ib;
-                let (ca, cb) = (s.cls[a], s.cls[b]);
+                let (ca, cb) = (s.cls[a as usize], s.cls[b as usize]);
                 if ca != OUT {
-                    s.fv.push(s.remap[a]);
+                    out.push(a);
                     if cb == OUT {
                         entry = if ca == IN {
-                            let x = split_edge(s, pos, a, b);
-                            s.fv.push(x);
+                            let x = split_edge(s, pos, free, a, b);
+                            out.push(x);
                             x
                         } else {
-                            s.remap[a]
+                            a
                         };
                     }
                 } else if cb != OUT {
                     let exit = if cb == IN {
-                        let x = split_edge(s, pos, b, a);
-                        s.fv.push(x);
+                        let x = split_edge(s, pos, free, b, a);
+                        out.push(x);
                         x
                     } else {
-                        s.remap[b]
+                        b
                     };
                     s.segs.push((exit, entry));
                 }
             }
-            if s.fv.len() - first < 3 {
-                return Err(());
+            let short = out.len() < 3;
+            s.stage[staged] = out;
+            if short {
+                ok = false;
+                break;
             }
-            s.fo.push(s.fv.len() as u32);
-            s.fl.push(fl[f]);
+            s.plan.push((f as u32, staged as u32));
+            staged += 1;
         }
-        if !close_face(&mut s.segs, &mut s.ring) {
+        if !ok || !close_face(&mut s.segs, &mut s.ring) {
+            // Roll back: the new corners go back to the free slots.
+            for &t in s.taken.iter().rev() {
+                pos[t as usize] = [0.0; 3];
+                free.push(t);
+            }
             return Err(());
         }
-        s.fv.extend_from_slice(&s.ring);
-        s.fo.push(s.fv.len() as u32);
-        s.fl.push(label);
+        // Commit.
+        for &(f, st) in &s.plan {
+            if st != REMOVE {
+                std::mem::swap(&mut faces[f as usize], &mut s.stage[st as usize]);
+            }
+        }
+        for &(f, st) in s.plan.iter().rev() {
+            if st == REMOVE {
+                *nf -= 1;
+                faces.swap(f as usize, *nf);
+                labels.swap(f as usize, *nf);
+            }
+        }
+        if faces.len() == *nf {
+            faces.push(Vec::new());
+            labels.push(WALL);
+        }
+        faces[*nf].clear();
+        faces[*nf].extend_from_slice(&s.ring);
+        labels[*nf] = label;
+        *nf += 1;
+        for &o in &s.outs {
+            pos[o as usize] = [0.0; 3];
+            free.push(o);
+        }
         if non > 0 {
             // A corner on the plane whose faces all went is dropped.
-            s.used.clear();
-            s.used.resize(s.pos.len(), false);
-            for &v in &s.fv {
-                s.used[v as usize] = true;
-            }
-            if s.used.iter().any(|u| !u) {
-                s.remap.clear();
-                let mut k = 0u32;
-                for v in 0..s.pos.len() {
-                    s.remap.push(k);
-                    if s.used[v] {
-                        s.pos[k as usize] = s.pos[v];
-                        k += 1;
-                    }
+            s.mark.clear();
+            s.mark.resize(pos.len(), false);
+            for vs in &faces[..*nf] {
+                for &v in vs {
+                    s.mark[v as usize] = true;
                 }
-                s.pos.truncate(k as usize);
-                for v in s.fv.iter_mut() {
-                    *v = s.remap[*v as usize];
+            }
+            for v in 0..s.cls.len() {
+                if s.cls[v] == ON && !s.mark[v] {
+                    pos[v] = [0.0; 3];
+                    free.push(v as u32);
                 }
             }
         }
-        std::mem::swap(pos, &mut s.pos);
-        std::mem::swap(fo, &mut s.fo);
-        std::mem::swap(fv, &mut s.fv);
-        std::mem::swap(fl, &mut s.fl);
         self.update_bounds();
         Ok(true)
     }
 
     /// The cell in absolute coordinates, or `None` when its counts break Euler's formula.
-    fn to_cell(&self, site: usize, s: [f64; 3]) -> Option<VoronoiCell> {
-        let faces = self.fl.len();
-        if self.fv.len() % 2 != 0 || self.pos.len() + faces != self.fv.len() / 2 + 2 {
+    fn to_cell(&mut self, site: usize, s: [f64; 3]) -> Option<VoronoiCell> {
+        let live = &self.faces[..self.nf];
+        let mark = &mut self.s.taken;
+        mark.clear();
+        mark.resize(self.pos.len(), u32::MAX);
+        let mut vertices = Vec::new();
+        let mut half_edges = 0usize;
+        let mut faces = Vec::with_capacity(live.len());
+        for vs in live {
+            half_edges += vs.len();
+            let mut face = Vec::with_capacity(vs.len());
+            for &v in vs {
+                let slot = mark.get_mut(v as usize)?;
+                if *slot == u32::MAX {
+                    *slot = vertices.len() as u32;
+                    let p = self.pos.get(v as usize)?;
+                    vertices.push([p[0] + s[0], p[1] + s[1], p[2] + s[2]]);
+                }
+                face.push(*slot);
+            }
+            faces.push(face);
+        }
+        if half_edges % 2 != 0 || vertices.len() + faces.len() != half_edges / 2 + 2 {
             return None;
         }
         Some(VoronoiCell {
             site,
-            vertices: self
-                .pos
-                .iter()
-                .map(|p| [p[0] + s[0], p[1] + s[1], p[2] + s[2]])
-                .collect(),
-            faces: (0..faces)
-                .map(|f| self.fv[self.fo[f] as usize..self.fo[f + 1] as usize].to_vec())
-                .collect(),
-            neighbors: self
-                .fl
+            vertices,
+            faces,
+            neighbors: self.labels[..self.nf]
                 .iter()
                 .map(|&l| if l == WALL { None } else { Some(l) })
                 .collect(),
@@ -895,20 +935,29 @@ impl Poly {
 }
 
 /// The new corner on the edge from inside corner `a` to outside corner `b`, made once.
-fn split_edge(s: &mut Scratch, pos: &[[f64; 3]], a: usize, b: usize) -> u32 {
-    let (a32, b32) = (a as u32, b as u32);
-    if let Some(&(_, _, k)) = s.edges.iter().find(|e| e.0 == a32 && e.1 == b32) {
+fn split_edge(s: &mut Scratch, pos: &mut Vec<[f64; 3]>, free: &mut Vec<u32>, a: u32, b: u32) -> u32 {
+    if let Some(&(_, _, k)) = s.edges.iter().find(|e| e.0 == a && e.1 == b) {
         return k;
     }
-    let (pa, pb) = (pos[a], pos[b]);
-    let t = s.d[a] / (s.d[a] - s.d[b]);
-    let k = s.pos.len() as u32;
-    s.pos.push([
+    let (pa, pb) = (pos[a as usize], pos[b as usize]);
+    let t = s.d[a as usize] / (s.d[a as usize] - s.d[b as usize]);
+    let p = [
         pa[0] + t * (pb[0] - pa[0]),
         pa[1] + t * (pb[1] - pa[1]),
         pa[2] + t * (pb[2] - pa[2]),
-    ]);
-    s.edges.push((a32, b32, k));
+    ];
+    let k = match free.pop() {
+        Some(k) => {
+            pos[k as usize] = p;
+            k
+        }
+        None => {
+            pos.push(p);
+            (pos.len() - 1) as u32
+        }
+    };
+    s.taken.push(k);
+    s.edges.push((a, b, k));
     k
 }
 
