@@ -15,7 +15,7 @@
 //! ```
 
 use serde_json::{json, Value};
-use shardkit::{fracture_planar, Mesh, MeshBuffers, PlanarOptions};
+use shardkit::{fracture_planar, Mesh, MeshBuffers, PlanarOptions, Solid};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -150,7 +150,9 @@ fn mesh_bytes(m: &Mesh) -> u64 {
 
 /// One case, in this (child) process: prints one JSON line.
 fn run_case(mesh_path: &Path, pieces: usize, repeat: usize) -> Result<(), String> {
-    let mesh = load(mesh_path)?;
+    // Checked once, as at asset load; the frame that breaks it only fractures.
+    let solid =
+        Solid::new(load(mesh_path)?).map_err(|e| format!("{}: {e}", mesh_path.display()))?;
     let opts = PlanarOptions {
         pieces,
         seed: 1,
@@ -158,14 +160,14 @@ fn run_case(mesh_path: &Path, pieces: usize, repeat: usize) -> Result<(), String
     };
     let before = status_kib("VmRSS:");
     let t = Instant::now();
-    let frags = fracture_planar(&mesh, &opts).map_err(|e| e.to_string())?;
+    let frags = fracture_planar(&solid, &opts).map_err(|e| e.to_string())?;
     let first = t.elapsed().as_secs_f64() * 1e3;
     let peak = status_kib("VmHWM:");
-    let out_bytes: u64 = frags.iter().map(|f| mesh_bytes(&f.mesh)).sum();
+    let out_bytes: u64 = frags.iter().map(|f| mesh_bytes(f.mesh())).sum();
     let mut times = vec![first];
     for _ in 1..repeat {
         let t = Instant::now();
-        let f = fracture_planar(&mesh, &opts).map_err(|e| e.to_string())?;
+        let f = fracture_planar(&solid, &opts).map_err(|e| e.to_string())?;
         times.push(t.elapsed().as_secs_f64() * 1e3);
         std::hint::black_box(f);
     }
@@ -178,9 +180,9 @@ fn run_case(mesh_path: &Path, pieces: usize, repeat: usize) -> Result<(), String
         "median_ms": times[times.len() / 2],
         "min_ms": times[0],
         "fragments": frags.len(),
-        "vertices": frags.iter().map(|f| f.mesh.vertex_count()).sum::<usize>(),
-        "positions": frags.iter().map(|f| f.mesh.point_count()).sum::<usize>(),
-        "triangles": frags.iter().map(|f| f.mesh.triangle_count()).sum::<usize>(),
+        "vertices": frags.iter().map(|f| f.mesh().vertex_count()).sum::<usize>(),
+        "positions": frags.iter().map(|f| f.mesh().point_count()).sum::<usize>(),
+        "triangles": frags.iter().map(|f| f.mesh().triangle_count()).sum::<usize>(),
         "max_rss_kb": peak,
         "rss_before_kb": before,
         "output_kib": out_bytes / 1024,
@@ -249,7 +251,7 @@ fn cell(v: Option<&Value>) -> String {
 
 fn ratio(peer: Option<&Value>, ours: &Value) -> String {
     match (peer.and_then(ms), ms(ours)) {
-        (Some(p), Some(o)) if o > 0.0 => format!("{:.0}×", p / o),
+        (Some(p), Some(o)) if o > 0.0 && p > 0.0 => format!("{:.0}×", p / o),
         _ => "—".into(),
     }
 }
@@ -429,7 +431,16 @@ fn main() -> ExitCode {
         "Median time (ms) over the repeats; ratio = peer time / shardkit time, same run.\n\n",
     );
     md.push_str("| mesh | pieces | shardkit ms | three-pinata ms | ratio | manifold3d ms | ratio | fragments | peak RSS MiB | working / output |\n|---|---|---|---|---|---|---|---|---|---|\n");
-    for ((size, p), v) in &ours {
+    // In the thesis's order of sizes, then pieces.
+    let rank = |s: &str| {
+        SIZES
+            .iter()
+            .position(|(k, _)| *k == s)
+            .unwrap_or(SIZES.len())
+    };
+    let mut rows: Vec<_> = ours.iter().collect();
+    rows.sort_by_key(|((size, p), _)| (rank(size), *p));
+    for ((size, p), v) in rows {
         let key = (size.clone(), *p);
         let work = match (v["working_kib"].as_f64(), v["output_kib"].as_f64()) {
             (Some(w), Some(o)) if o > 0.0 => format!("{:.2}", w / o),
@@ -447,63 +458,44 @@ fn main() -> ExitCode {
             v["max_rss_kb"].as_f64().unwrap_or(0.0) / 1024.0,
         );
     }
-    md.push_str("\n## Total vertices over all fragments: render vertices (unique positions) vs the thesis\n\n| mesh |");
-    for p in &args.pieces {
-        let _ = write!(md, " {p} |");
-    }
-    md.push_str("\n|---|");
-    md.push_str(&"---|".repeat(args.pieces.len()));
-    md.push('\n');
-    for (si, (size, label)) in SIZES.iter().enumerate() {
-        if !args.sizes.iter().any(|s| s == size) {
-            continue;
-        }
-        let _ = write!(md, "| {label} |");
+    let counts = |title: &str, cell: &dyn Fn(usize, usize, Option<&Value>) -> String| {
+        let mut t = format!("\n## {title}\n\n| mesh |");
         for p in &args.pieces {
-            let th = PIECES
-                .iter()
-                .position(|q| q == p)
-                .map(|i| THESIS_VERTICES[si][i].to_string());
-            let v = ours.get(&(size.to_string(), *p));
-            let _ = write!(
-                md,
-                " {} ({}) vs {} |",
-                v.map_or("—".into(), |v| v["vertices"].to_string()),
-                v.map_or("—".into(), |v| v["positions"].to_string()),
-                th.unwrap_or("—".into())
-            );
+            let _ = write!(t, " {p} |");
         }
-        md.push('\n');
-    }
-    md.push_str(
-        "\n## Total triangles over all fragments vs the thesis (* flagged as slips)\n\n| mesh |",
-    );
-    for p in &args.pieces {
-        let _ = write!(md, " {p} |");
-    }
-    md.push_str("\n|---|");
-    md.push_str(&"---|".repeat(args.pieces.len()));
-    md.push('\n');
-    for (si, (size, label)) in SIZES.iter().enumerate() {
-        if !args.sizes.iter().any(|s| s == size) {
-            continue;
+        let _ = writeln!(t, "\n|---|{}", "---|".repeat(args.pieces.len()));
+        for (si, (size, label)) in SIZES.iter().enumerate() {
+            if !args.sizes.iter().any(|s| s == size) {
+                continue;
+            }
+            let _ = write!(t, "| {label} |");
+            for &p in &args.pieces {
+                let _ = write!(t, " {} |", cell(si, p, ours.get(&(size.to_string(), p))));
+            }
+            t.push('\n');
         }
-        let _ = write!(md, "| {label} |");
-        for p in &args.pieces {
-            let th = PIECES
-                .iter()
-                .position(|q| q == p)
-                .map(|i| THESIS_TRIANGLES[si][i]);
-            let v = ours.get(&(size.to_string(), *p));
-            let _ = write!(
-                md,
-                " {} vs {} |",
-                v.map_or("—".into(), |v| v["triangles"].to_string()),
-                th.unwrap_or("—")
-            );
-        }
-        md.push('\n');
-    }
+        t
+    };
+    let thesis = |p: usize| PIECES.iter().position(|&q| q == p);
+    let field = |v: Option<&Value>, k: &str| v.map_or("—".into(), |v| v[k].to_string());
+    md.push_str(&counts(
+        "Total vertices over all fragments: render vertices (unique positions) vs the thesis",
+        &|si, p, v| {
+            let th = thesis(p).map_or("—".into(), |i| THESIS_VERTICES[si][i].to_string());
+            format!(
+                "{} ({}) vs {th}",
+                field(v, "vertices"),
+                field(v, "positions")
+            )
+        },
+    ));
+    md.push_str(&counts(
+        "Total triangles over all fragments vs the thesis (* flagged as slips)",
+        &|si, p, v| {
+            let th = thesis(p).map_or("—", |i| THESIS_TRIANGLES[si][i]);
+            format!("{} vs {th}", field(v, "triangles"))
+        },
+    ));
     println!("{md}");
     if let Err(e) = std::fs::create_dir_all(&args.out)
         .and_then(|()| std::fs::write(args.out.join("thesis-table.md"), &md))

@@ -8,7 +8,7 @@ use serde_json::{json, Value};
 use shardkit::{
     builtin, check_closed, check_degenerate, fracture_planar, inspect, plane_split, repair,
     split_islands, volume, CutOptions, CutPoint, Mesh, MeshReport, Normals, PlanarOptions, Plane,
-    RepairOptions,
+    RepairOptions, Solid,
 };
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -144,6 +144,17 @@ fn load(input: &str) -> Result<Mesh, String> {
         });
     }
     obj::read_obj_merged(Path::new(input)).map_err(|e| e.to_string())
+}
+
+/// Loads an input, repaired first (holes closed, bad faces dropped) if asked.
+fn load_repaired(input: &str, do_repair: bool) -> Result<Mesh, String> {
+    let mesh = load(input)?;
+    if !do_repair {
+        return Ok(mesh);
+    }
+    repair(&mesh, &RepairOptions::default())
+        .map(|(m, _)| m)
+        .map_err(|e| format!("{input}: {e}"))
 }
 
 /// The objects of an input: a built-in mesh is one object.
@@ -289,12 +300,7 @@ fn run(cli: Cli) -> Result<bool, String> {
             output,
             json,
         } => {
-            let mut mesh = load(&input)?;
-            if do_repair {
-                mesh = repair(&mesh, &RepairOptions::default())
-                    .map_err(|e| e.to_string())?
-                    .0;
-            }
+            let mesh = load_repaired(&input, do_repair)?;
             let point = match (impact, radius) {
                 (Some(p), Some(r)) => CutPoint::NearImpact {
                     point: p,
@@ -319,9 +325,12 @@ fn run(cli: Cli) -> Result<bool, String> {
                 normals,
                 ..PlanarOptions::default()
             };
+            let solid = Solid::new(mesh).map_err(|e| {
+                format!("{input}: {e}; fracture needs a closed mesh (try --repair)")
+            })?;
             let start = Instant::now();
             let frags = match method {
-                Method::Planar => fracture_planar(&mesh, &opts),
+                Method::Planar => fracture_planar(&solid, &opts),
             }
             .map_err(|e| format!("{input}: {e}"))?;
             let ms = start.elapsed().as_secs_f64() * 1e3;
@@ -331,7 +340,7 @@ fn run(cli: Cli) -> Result<bool, String> {
                 let refs: Vec<(String, &Mesh)> = names
                     .iter()
                     .cloned()
-                    .zip(frags.iter().map(|f| &f.mesh))
+                    .zip(frags.iter().map(|f| f.mesh()))
                     .collect();
                 obj::write_obj(out, &refs).map_err(|e| format!("{}: {e}", out.display()))?;
             }
@@ -344,8 +353,8 @@ fn run(cli: Cli) -> Result<bool, String> {
                     "fracture_ms": ms,
                     "output": output.as_ref().map(|o| o.display().to_string()),
                     "fragments": frags.iter().map(|f| json!({
-                        "vertices": f.mesh.vertex_count(),
-                        "triangles": f.mesh.triangle_count(),
+                        "vertices": f.mesh().vertex_count(),
+                        "triangles": f.mesh().triangle_count(),
                         "volume": f.mass.volume,
                         "centroid": f.mass.centroid,
                     })).collect::<Vec<_>>(),
@@ -355,7 +364,7 @@ fn run(cli: Cli) -> Result<bool, String> {
                     serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?
                 );
             } else {
-                let tris: usize = frags.iter().map(|f| f.mesh.triangle_count()).sum();
+                let tris: usize = frags.iter().map(|f| f.mesh().triangle_count()).sum();
                 println!(
                     "{input}: {} fragments ({tris} triangles) in {ms:.3} ms",
                     frags.len()
@@ -416,12 +425,7 @@ fn run(cli: Cli) -> Result<bool, String> {
             repair: do_repair,
             json,
         } => {
-            let mut mesh = load(&input)?;
-            if do_repair {
-                mesh = repair(&mesh, &RepairOptions::default())
-                    .map_err(|e| e.to_string())?
-                    .0;
-            }
+            let mesh = load_repaired(&input, do_repair)?;
             check_closed(&mesh)
                 .map_err(|e| format!("{input}: {e}; the cut needs a closed mesh (try --repair)"))?;
             check_degenerate(&mesh).map_err(|e| format!("{input}: {e} (try --repair)"))?;

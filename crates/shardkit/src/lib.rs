@@ -37,6 +37,7 @@ mod plane_split;
 mod predicates;
 mod repair;
 mod self_intersections;
+mod solid;
 
 pub mod builtin;
 
@@ -56,3 +57,4 @@ pub use plane_split::{plane_split, CapOptions, CutError, CutOptions, Split};
 pub use predicates::Sign;
 pub use repair::{repair, RepairError, RepairOptions, RepairReport};
 pub use self_intersections::self_intersections;
+pub use solid::Solid;

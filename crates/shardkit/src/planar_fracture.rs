@@ -13,13 +13,13 @@
 //! the seed and the piece's number), so a round can run in any order, or in parallel,
 //! with the same result bit for bit.
 
-use crate::invariants::{check_closed, check_degenerate, InvariantError};
 use crate::islands::into_islands;
 use crate::mass_properties::{mass_properties, MassProperties};
 use crate::mesh::Mesh;
 use crate::plane::Plane;
 use crate::plane_split::plane_split_traced;
 use crate::plane_split::{CapOptions, CutError, CutOptions};
+use crate::solid::Solid;
 use std::collections::VecDeque;
 use std::fmt;
 
@@ -89,17 +89,22 @@ impl Default for PlanarOptions {
 /// A piece of a broken mesh.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Fragment {
-    /// Its closed mesh; inside faces have the cap material.
-    pub mesh: Mesh,
+    /// Its closed mesh (inside faces have the cap material), ready to break again.
+    pub solid: Solid,
     /// Its volume, centroid and inertia (unit density).
     pub mass: MassProperties,
+}
+
+impl Fragment {
+    /// The fragment's mesh.
+    pub fn mesh(&self) -> &Mesh {
+        self.solid.mesh()
+    }
 }
 
 /// Why a fracture could not be made.
 #[derive(Clone, Debug, PartialEq)]
 pub enum FractureError {
-    /// The input is not a closed, consistently oriented, non-degenerate mesh (repair it).
-    InvalidMesh(InvariantError),
     /// An option is out of range.
     InvalidOptions(&'static str),
     /// A cut failed in a way that another plane cannot avoid.
@@ -109,7 +114,6 @@ pub enum FractureError {
 impl fmt::Display for FractureError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            FractureError::InvalidMesh(e) => write!(f, "the mesh cannot be fractured: {e}"),
             FractureError::InvalidOptions(what) => write!(f, "invalid fracture options: {what}"),
             FractureError::Cut(e) => write!(f, "a cut failed: {e}"),
         }
@@ -264,18 +268,18 @@ fn cut_round(round: &[Piece], options: &PlanarOptions, cut: &CutOptions) -> Vec<
     round.iter().map(|p| cut_piece(p, options, cut)).collect()
 }
 
-/// Breaks a closed mesh into at least `options.pieces` closed fragments by repeated plane
-/// cuts (thesis 3.4), each with its mass properties.
+/// Breaks a solid into at least `options.pieces` closed fragments by repeated plane cuts
+/// (thesis 3.4), each with its mass properties. Fragments are solids again: they can be
+/// broken in turn without another check.
 ///
 /// # Errors
-/// [`FractureError::InvalidMesh`] if the input is open, non-manifold, inconsistently
-/// oriented or has degenerate triangles (see [`crate::repair`]);
 /// [`FractureError::InvalidOptions`] for zero pieces, no allowed normal axis, or a
 /// non-finite impact point or radius.
 pub fn fracture_planar(
-    mesh: &Mesh,
+    solid: &Solid,
     options: &PlanarOptions,
 ) -> Result<Vec<Fragment>, FractureError> {
+    let mesh = solid.mesh();
     if options.pieces == 0 {
         return Err(FractureError::InvalidOptions("pieces must be at least 1"));
     }
@@ -301,8 +305,6 @@ pub fn fracture_planar(
         }
         _ => {}
     }
-    check_closed(mesh).map_err(FractureError::InvalidMesh)?;
-    check_degenerate(mesh).map_err(FractureError::InvalidMesh)?;
     let cut = CutOptions {
         caps: Some(options.caps),
     };
@@ -349,7 +351,7 @@ pub fn fracture_planar(
         .into_iter()
         .map(|p| Fragment {
             mass: mass_properties(&p.mesh),
-            mesh: p.mesh,
+            solid: Solid::trusted(p.mesh),
         })
         .collect())
 }

@@ -464,7 +464,7 @@ fn build_cell(
         let Some(b) = offset(home, side, step.d, grid.n) else {
             continue;
         };
-        STATS[3].fetch_add(poly.fv.len(), std::sync::atomic::Ordering::Relaxed);
+
         for &j in grid.sites_in(b) {
             visit(ctx, poly, i, j as usize, excl, &mut bound2)?;
         }
@@ -547,6 +547,7 @@ fn visit(
     }
     let c = 0.5 * d2;
     if ub <= c {
+        st(3);
         return Ok(());
     }
     st(1);
@@ -640,7 +641,11 @@ const REMOVE: u32 = u32::MAX;
 /// of them in use.
 #[derive(Default)]
 struct Poly {
-    pos: Vec<[f64; 3]>,
+    xs: Vec<f64>,
+    ys: Vec<f64>,
+    zs: Vec<f64>,
+    /// Squared distance of each corner from the site.
+    n2: Vec<f64>,
     free: Vec<u32>,
     faces: Vec<Vec<u32>>,
     labels: Vec<usize>,
@@ -669,19 +674,87 @@ struct Scratch {
     /// (face, index into `stage` or `REMOVE`) for every face the cut changes.
     plan: Vec<(u32, u32)>,
     stage: Vec<Vec<u32>>,
-    mark: Vec<bool>,
+    mark: Vec<u32>,
+}
+
+/// Corner slots and their squared distances, borrowed apart from the faces.
+struct Corners<'a> {
+    xs: &'a mut Vec<f64>,
+    ys: &'a mut Vec<f64>,
+    zs: &'a mut Vec<f64>,
+    n2: &'a mut Vec<f64>,
+    free: &'a mut Vec<u32>,
+}
+
+impl Corners<'_> {
+    fn set(&mut self, k: usize, p: [f64; 3]) {
+        self.xs[k] = p[0];
+        self.ys[k] = p[1];
+        self.zs[k] = p[2];
+        self.n2[k] = dot(p, p);
+    }
+
+    fn get(&self, k: usize) -> [f64; 3] {
+        [self.xs[k], self.ys[k], self.zs[k]]
+    }
+
+    fn alloc(&mut self, p: [f64; 3]) -> u32 {
+        match self.free.pop() {
+            Some(k) => {
+                self.set(k as usize, p);
+                k
+            }
+            None => {
+                self.xs.push(p[0]);
+                self.ys.push(p[1]);
+                self.zs.push(p[2]);
+                self.n2.push(dot(p, p));
+                (self.xs.len() - 1) as u32
+            }
+        }
+    }
+
+    fn release(&mut self, k: u32) {
+        self.set(k as usize, [0.0; 3]);
+        self.free.push(k);
+    }
+}
+
+#[inline]
+fn fmax(a: f64, b: f64) -> f64 {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
+#[inline]
+fn fmin(a: f64, b: f64) -> f64 {
+    if a < b {
+        a
+    } else {
+        b
+    }
 }
 
 impl Poly {
     fn reset_box(&mut self, lo: [f64; 3], hi: [f64; 3]) {
-        self.pos.clear();
+        self.xs.clear();
+        self.ys.clear();
+        self.zs.clear();
+        self.n2.clear();
         self.free.clear();
         for v in 0..8 {
-            self.pos.push([
+            let p = [
                 if v & 1 == 0 { lo[0] } else { hi[0] },
                 if v & 2 == 0 { lo[1] } else { hi[1] },
                 if v & 4 == 0 { lo[2] } else { hi[2] },
-            ]);
+            ];
+            self.xs.push(p[0]);
+            self.ys.push(p[1]);
+            self.zs.push(p[2]);
+            self.n2.push(dot(p, p));
         }
         const FACES: [[u32; 4]; 6] = [
             [0, 4, 6, 2],
@@ -705,19 +778,14 @@ impl Poly {
     }
 
     fn update_bounds(&mut self) {
-        let mut r2 = 0.0f64;
-        let mut lo = [0.0f64; 3];
-        let mut hi = [0.0f64; 3];
-        for p in &self.pos {
-            r2 = r2.max(dot(*p, *p));
-            for k in 0..3 {
-                lo[k] = lo[k].min(p[k]);
-                hi[k] = hi[k].max(p[k]);
-            }
+        self.r2 = self.n2.iter().fold(0.0, |m, &v| fmax(m, v));
+        for (k, c) in [&self.xs, &self.ys, &self.zs].into_iter().enumerate() {
+            let (lo, hi) = c
+                .iter()
+                .fold((0.0f64, 0.0f64), |(lo, hi), &v| (fmin(lo, v), fmax(hi, v)));
+            self.lo[k] = lo;
+            self.hi[k] = hi;
         }
-        self.r2 = r2;
-        self.lo = lo;
-        self.hi = hi;
     }
 
     /// Squared distance beyond which a site's bisector cannot cut the cell.
@@ -731,7 +799,10 @@ impl Poly {
     /// not give one closed cell; the polyhedron is left unchanged.
     fn cut(&mut self, n: [f64; 3], c: f64, tol: f64, label: usize) -> Result<bool, ()> {
         let Poly {
-            pos,
+            xs,
+            ys,
+            zs,
+            n2,
             free,
             faces,
             labels,
@@ -740,30 +811,38 @@ impl Poly {
             ..
         } = self;
         s.d.clear();
+        s.d.extend(
+            xs.iter()
+                .zip(ys.iter())
+                .zip(zs.iter())
+                .map(|((x, y), z)| n[0] * x + n[1] * y + n[2] * z - c),
+        );
+        let top = s.d.iter().fold(f64::NEG_INFINITY, |m, &v| fmax(m, v));
+        if !(top > tol) {
+            return Ok(false);
+        }
         s.cls.clear();
+        s.cls
+            .extend(s.d.iter().map(|&v| ((v > tol) as u8) * OUT + (v >= -tol && v <= tol) as u8 * ON));
         s.outs.clear();
         let (mut nin, mut non) = (0usize, 0usize);
-        for (v, p) in pos.iter().enumerate() {
-            let dv = n[0] * p[0] + n[1] * p[1] + n[2] * p[2] - c;
-            let k = if dv > tol {
-                s.outs.push(v as u32);
-                OUT
-            } else if dv < -tol {
-                nin += 1;
-                IN
-            } else {
-                non += 1;
-                ON
-            };
-            s.d.push(dv);
-            s.cls.push(k);
-        }
-        if s.outs.is_empty() {
-            return Ok(false);
+        for (v, &k) in s.cls.iter().enumerate() {
+            match k {
+                IN => nin += 1,
+                ON => non += 1,
+                _ => s.outs.push(v as u32),
+            }
         }
         if nin == 0 {
             return Err(());
         }
+        let mut corners = Corners {
+            xs,
+            ys,
+            zs,
+            n2,
+            free,
+        };
         s.taken.clear();
         s.edges.clear();
         s.segs.clear();
@@ -771,14 +850,11 @@ impl Poly {
         let mut staged = 0usize;
         let mut ok = true;
         for (f, vs) in faces[..*nf].iter().enumerate() {
-            let (mut has_in, mut has_out) = (false, false);
+            let mut seen = 0u8;
             for &v in vs {
-                match s.cls[v as usize] {
-                    IN => has_in = true,
-                    OUT => has_out = true,
-                    _ => {}
-                }
+                seen |= 1 << s.cls[v as usize];
             }
+            let (has_in, has_out) = (seen & (1 << IN) != 0, seen & (1 << OUT) != 0);
             if has_in && !has_out {
                 continue;
             }
@@ -816,7 +892,7 @@ impl Poly {
                     out.push(a);
                     if cb == OUT {
                         entry = if ca == IN {
-                            let x = split_edge(s, pos, free, a, b);
+                            let x = split_edge(s, &mut corners, a, b);
                             out.push(x);
                             x
                         } else {
@@ -825,7 +901,7 @@ impl Poly {
                     }
                 } else if cb != OUT {
                     let exit = if cb == IN {
-                        let x = split_edge(s, pos, free, b, a);
+                        let x = split_edge(s, &mut corners, b, a);
                         out.push(x);
                         x
                     } else {
@@ -846,8 +922,7 @@ impl Poly {
         if !ok || !close_face(&mut s.segs, &mut s.ring) {
             // Roll back: the new corners go back to the free slots.
             for &t in s.taken.iter().rev() {
-                pos[t as usize] = [0.0; 3];
-                free.push(t);
+                corners.release(t);
             }
             return Err(());
         }
@@ -873,22 +948,20 @@ impl Poly {
         labels[*nf] = label;
         *nf += 1;
         for &o in &s.outs {
-            pos[o as usize] = [0.0; 3];
-            free.push(o);
+            corners.release(o);
         }
         if non > 0 {
             // A corner on the plane whose faces all went is dropped.
             s.mark.clear();
-            s.mark.resize(pos.len(), false);
+            s.mark.resize(corners.xs.len(), 0);
             for vs in &faces[..*nf] {
                 for &v in vs {
-                    s.mark[v as usize] = true;
+                    s.mark[v as usize] = 1;
                 }
             }
             for v in 0..s.cls.len() {
-                if s.cls[v] == ON && !s.mark[v] {
-                    pos[v] = [0.0; 3];
-                    free.push(v as u32);
+                if s.cls[v] == ON && s.mark[v] == 0 {
+                    corners.release(v as u32);
                 }
             }
         }
@@ -899,21 +972,25 @@ impl Poly {
     /// The cell in absolute coordinates, or `None` when its counts break Euler's formula.
     fn to_cell(&mut self, site: usize, s: [f64; 3]) -> Option<VoronoiCell> {
         let live = &self.faces[..self.nf];
-        let mark = &mut self.s.taken;
+        let mark = &mut self.s.mark;
         mark.clear();
-        mark.resize(self.pos.len(), u32::MAX);
-        let mut vertices = Vec::new();
+        mark.resize(self.xs.len(), u32::MAX);
+        let mut vertices = Vec::with_capacity(self.xs.len());
         let mut half_edges = 0usize;
         let mut faces = Vec::with_capacity(live.len());
         for vs in live {
             half_edges += vs.len();
             let mut face = Vec::with_capacity(vs.len());
             for &v in vs {
-                let slot = mark.get_mut(v as usize)?;
+                let v = v as usize;
+                let slot = mark.get_mut(v)?;
                 if *slot == u32::MAX {
                     *slot = vertices.len() as u32;
-                    let p = self.pos.get(v as usize)?;
-                    vertices.push([p[0] + s[0], p[1] + s[1], p[2] + s[2]]);
+                    vertices.push([
+                        *self.xs.get(v)? + s[0],
+                        *self.ys.get(v)? + s[1],
+                        *self.zs.get(v)? + s[2],
+                    ]);
                 }
                 face.push(*slot);
             }
@@ -935,27 +1012,17 @@ impl Poly {
 }
 
 /// The new corner on the edge from inside corner `a` to outside corner `b`, made once.
-fn split_edge(s: &mut Scratch, pos: &mut Vec<[f64; 3]>, free: &mut Vec<u32>, a: u32, b: u32) -> u32 {
+fn split_edge(s: &mut Scratch, corners: &mut Corners, a: u32, b: u32) -> u32 {
     if let Some(&(_, _, k)) = s.edges.iter().find(|e| e.0 == a && e.1 == b) {
         return k;
     }
-    let (pa, pb) = (pos[a as usize], pos[b as usize]);
+    let (pa, pb) = (corners.get(a as usize), corners.get(b as usize));
     let t = s.d[a as usize] / (s.d[a as usize] - s.d[b as usize]);
-    let p = [
+    let k = corners.alloc([
         pa[0] + t * (pb[0] - pa[0]),
         pa[1] + t * (pb[1] - pa[1]),
         pa[2] + t * (pb[2] - pa[2]),
-    ];
-    let k = match free.pop() {
-        Some(k) => {
-            pos[k as usize] = p;
-            k
-        }
-        None => {
-            pos.push(p);
-            (pos.len() - 1) as u32
-        }
-    };
+    ]);
     s.taken.push(k);
     s.edges.push((a, b, k));
     k

@@ -7,22 +7,23 @@ mod common;
 
 use common::{check_pieces, inside_samples, shared_mesh, winding_number, Rng, SHARED_CLOSED};
 use shardkit::{
-    builtin, fracture_planar, CutPoint, FractureError, Mesh, Normals, PlanarOptions, Plane,
+    builtin, fracture_planar, CutPoint, FractureError, Mesh, Normals, PlanarOptions, Plane, Solid,
 };
 
 fn check_fracture(mesh: &Mesh, opts: &PlanarOptions, what: &str, samples: usize) {
-    let frags = fracture_planar(mesh, opts).unwrap_or_else(|e| panic!("{what}: {e}"));
+    let solid = Solid::new(mesh.clone()).unwrap_or_else(|e| panic!("{what}: {e}"));
+    let frags = fracture_planar(&solid, opts).unwrap_or_else(|e| panic!("{what}: {e}"));
     assert!(
         frags.len() >= opts.pieces,
         "{what}: {} fragments for {} asked",
         frags.len(),
         opts.pieces
     );
-    let meshes: Vec<Mesh> = frags.iter().map(|f| f.mesh.clone()).collect();
+    let meshes: Vec<Mesh> = frags.iter().map(|f| f.mesh().clone()).collect();
     let any_plane = Plane::new([0.0; 3], [0.0, 0.0, 1.0]).unwrap();
     check_pieces(mesh, &meshes, what, &any_plane);
     for f in &frags {
-        assert!((f.mass.volume - shardkit::volume(&f.mesh)).abs() < 1e-12);
+        assert!((f.mass.volume - shardkit::volume(f.mesh())).abs() < 1e-12);
     }
     let mut rng = Rng(opts.seed ^ 0xabc);
     for p in inside_samples(mesh, samples, &mut rng) {
@@ -106,11 +107,11 @@ fn axis_limited_normals_are_respected() {
         },
         ..Default::default()
     };
-    let frags = fracture_planar(&m, &opts).unwrap();
+    let frags = fracture_planar(&Solid::new(m).unwrap(), &opts).unwrap();
     for f in &frags {
-        let n = f.mesh.normals().unwrap();
-        for (t, tri) in f.mesh.triangles().iter().enumerate() {
-            if f.mesh.materials()[t] == shardkit::INSIDE_MATERIAL {
+        let n = f.mesh().normals().unwrap();
+        for (t, tri) in f.mesh().triangles().iter().enumerate() {
+            if f.mesh().materials()[t] == shardkit::INSIDE_MATERIAL {
                 for &v in tri {
                     let c = n[v as usize];
                     assert!(c[0] == 0.0 && c[1] == 0.0 && c[2].abs() == 1.0, "{c:?}");
@@ -128,6 +129,7 @@ fn same_seed_same_fragments_other_seed_other_fragments() {
         seed: 42,
         ..Default::default()
     };
+    let m = Solid::new(m).unwrap();
     let a = fracture_planar(&m, &opts).unwrap();
     let b = fracture_planar(&m, &opts).unwrap();
     assert_eq!(a, b);
@@ -137,7 +139,8 @@ fn same_seed_same_fragments_other_seed_other_fragments() {
 
 #[test]
 fn bad_options_and_open_meshes_are_typed_errors() {
-    let m = builtin::builtin("cube").unwrap();
+    let cube = builtin::builtin("cube").unwrap();
+    let m = Solid::new(cube.clone()).unwrap();
     let zero = PlanarOptions {
         pieces: 0,
         ..Default::default()
@@ -166,13 +169,13 @@ fn bad_options_and_open_meshes_are_typed_errors() {
         fracture_planar(&m, &nan),
         Err(FractureError::InvalidOptions(_))
     ));
-    let mut b = m.to_buffers();
+    let mut b = cube.to_buffers();
     b.indices.truncate(b.indices.len() - 3);
     b.materials.as_mut().unwrap().pop();
     let open = Mesh::from_buffers(b).unwrap();
     assert!(matches!(
-        fracture_planar(&open, &PlanarOptions::default()),
-        Err(FractureError::InvalidMesh(_))
+        Solid::new(open),
+        Err(shardkit::InvariantError::OpenEdge { .. })
     ));
 }
 
@@ -188,5 +191,28 @@ fn shared_closed_meshes_fracture() {
         };
         let samples = if m.triangle_count() > 30_000 { 8 } else { 30 };
         check_fracture(&m, &opts, name, samples);
+    }
+}
+
+/// Fragments are solids: they break again without another check, and stay closed.
+#[test]
+fn fragments_break_again() {
+    let m = Solid::new(builtin::builtin("bunny").unwrap()).unwrap();
+    let first = fracture_planar(
+        &m,
+        &PlanarOptions {
+            pieces: 4,
+            seed: 9,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    for (i, f) in first.iter().enumerate() {
+        let opts = PlanarOptions {
+            pieces: 5,
+            seed: i as u64,
+            ..Default::default()
+        };
+        check_fracture(f.mesh(), &opts, &format!("refracture {i}"), 20);
     }
 }

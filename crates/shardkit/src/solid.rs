@@ -1,0 +1,39 @@
+//! A mesh checked once to bound a solid, so that it can be broken again and again
+//! without checking it each time.
+
+use crate::invariants::{check_closed, check_degenerate, InvariantError};
+use crate::mesh::Mesh;
+
+/// A closed, consistently oriented, edge-manifold mesh without degenerate triangles: the
+/// input that fracture needs. Checking costs a pass with a hash map over every edge, so
+/// it is done once, when the `Solid` is made (at asset load, not in the frame that breaks
+/// it); fragments come out as `Solid`s already, since cuts keep these invariants.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Solid {
+    mesh: Mesh,
+}
+
+impl Solid {
+    /// Checks `mesh` ([`check_closed`], [`check_degenerate`]) and wraps it.
+    pub fn new(mesh: Mesh) -> Result<Solid, InvariantError> {
+        check_closed(&mesh)?;
+        check_degenerate(&mesh)?;
+        Ok(Solid { mesh })
+    }
+
+    /// Wraps a mesh that is closed by construction (a piece of a `Solid`'s cut).
+    pub(crate) fn trusted(mesh: Mesh) -> Solid {
+        debug_assert_eq!(check_closed(&mesh), Ok(()));
+        Solid { mesh }
+    }
+
+    /// The mesh.
+    pub fn mesh(&self) -> &Mesh {
+        &self.mesh
+    }
+
+    /// Gives the mesh back.
+    pub fn into_mesh(self) -> Mesh {
+        self.mesh
+    }
+}
