@@ -461,12 +461,31 @@ fn assign(mesh: &Mesh, plane: &Plane, vs: &[i8]) -> (SideBuilder, SideBuilder, V
     let mut below = SideBuilder::new(mesh, vs, -1, hint(below_share));
     let mut above = SideBuilder::new(mesh, vs, 1, hint(1.0 - below_share));
     let mut crossing = Vec::new();
-    for (t, &tri) in mesh.triangles.iter().enumerate() {
-        let mask = mask_of(vs, tri);
-        if mask & 5 == 5 {
-            crossing.push(t as u32);
-            continue;
+    // Triangles touching the plane (on-plane vertices), handled after the fast loop.
+    let mut touching = Vec::new();
+    {
+        // The common case, wholly on one side, with the buffers held in locals.
+        let (rb, ra) = (&below.remap[..], &above.remap[..]);
+        let (tb, mb) = (&mut below.parts.triangles, &mut below.parts.materials);
+        let (ta, ma) = (&mut above.parts.triangles, &mut above.parts.materials);
+        for (t, (&tri, &mat)) in mesh.triangles.iter().zip(&mesh.materials).enumerate() {
+            match mask_of(vs, tri) {
+                1 => {
+                    tb.push(tri.map(|v| rb[v as usize]));
+                    mb.push(mat);
+                }
+                4 => {
+                    ta.push(tri.map(|v| ra[v as usize]));
+                    ma.push(mat);
+                }
+                m if m & 5 == 5 => crossing.push(t as u32),
+                _ => touching.push(t as u32),
+            }
         }
+    }
+    for &t in &touching {
+        let tri = mesh.triangles[t as usize];
+        let mask = mask_of(vs, tri);
         let to_below = if mask & 1 != 0 {
             true
         } else if mask & 4 != 0 {
@@ -475,16 +494,14 @@ fn assign(mesh: &Mesh, plane: &Plane, vs: &[i8]) -> (SideBuilder, SideBuilder, V
             coplanar_goes_below(mesh, plane, tri)
         };
         let side = if to_below { &mut below } else { &mut above };
-        side.whole(tri, mesh.materials[t]);
-        if mask & 2 != 0 {
-            let s = tri.map(|v| vs[v as usize]);
-            let p = tri.map(|v| mesh.points[v as usize]);
-            for k in 0..3 {
-                let (a, b) = (k, (k + 1) % 3);
-                if s[a] == 0 && s[b] == 0 {
-                    side.segments
-                        .push(if to_below { [p[b], p[a]] } else { [p[a], p[b]] });
-                }
+        side.whole(tri, mesh.materials[t as usize]);
+        let s = tri.map(|v| vs[v as usize]);
+        let p = tri.map(|v| mesh.points[v as usize]);
+        for k in 0..3 {
+            let (a, b) = (k, (k + 1) % 3);
+            if s[a] == 0 && s[b] == 0 {
+                side.segments
+                    .push(if to_below { [p[b], p[a]] } else { [p[a], p[b]] });
             }
         }
     }

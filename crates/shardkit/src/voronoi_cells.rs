@@ -52,7 +52,8 @@
 //! large, and those visit many sites.
 
 use std::fmt;
-pub static STATS: [std::sync::atomic::AtomicUsize; 4] = [const { std::sync::atomic::AtomicUsize::new(0) }; 4];
+pub static STATS: [std::sync::atomic::AtomicUsize; 10] = [const { std::sync::atomic::AtomicUsize::new(0) }; 10];
+fn ph(k: usize, t: &mut u64) { let n = unsafe { std::arch::x86_64::_rdtsc() }; STATS[k].fetch_add((n - *t) as usize, std::sync::atomic::Ordering::Relaxed); *t = n; }
 fn st(k: usize) { STATS[k].fetch_add(1, std::sync::atomic::Ordering::Relaxed); }
 
 /// Corners within this many box extents (largest side) of a plane count as on it.
@@ -446,7 +447,6 @@ fn build_cell(
     i: usize,
     excl: &[usize],
 ) -> Result<VoronoiCell, VoronoiError> {
-    st(1);
     let s = ctx.sites[i];
     poly.reset_box(sub(ctx.bmin, s), sub(ctx.bmax, s));
     let grid = &ctx.grid;
@@ -547,13 +547,15 @@ fn visit(
     }
     let c = 0.5 * d2;
     if ub <= c {
-        st(3);
         return Ok(());
     }
-    st(1);
     let t = ctx.tol * d2.sqrt();
     for scale in RETRY_SCALES {
-        match poly.cut(r, c, t * scale, j) {
+        let t0 = unsafe { std::arch::x86_64::_rdtsc() };
+        let res = poly.cut(r, c, t * scale, j);
+        let t1 = unsafe { std::arch::x86_64::_rdtsc() };
+        STATS[if matches!(res, Ok(true)) {3} else {1}].fetch_add((t1 - t0) as usize, std::sync::atomic::Ordering::Relaxed);
+        match res {
             Ok(true) => {
                 st(2);
                 
@@ -836,6 +838,7 @@ impl Poly {
         if nin == 0 {
             return Err(());
         }
+        let mut tt = unsafe { std::arch::x86_64::_rdtsc() };
         let mut corners = Corners {
             xs,
             ys,
@@ -919,7 +922,13 @@ impl Poly {
             s.plan.push((f as u32, staged as u32));
             staged += 1;
         }
-        if !ok || !close_face(&mut s.segs, &mut s.ring) {
+        ph(4, &mut tt);
+        STATS[7].fetch_add(s.plan.len(), std::sync::atomic::Ordering::Relaxed);
+        STATS[6].fetch_add(s.taken.len(), std::sync::atomic::Ordering::Relaxed);
+        STATS[9].fetch_add(faces[..*nf].iter().map(|f| f.len()).sum::<usize>(), std::sync::atomic::Ordering::Relaxed);
+        let closed = ok && close_face(&mut s.segs, &mut s.ring);
+        ph(5, &mut tt);
+        if !closed {
             // Roll back: the new corners go back to the free slots.
             for &t in s.taken.iter().rev() {
                 corners.release(t);
@@ -950,6 +959,7 @@ impl Poly {
         for &o in &s.outs {
             corners.release(o);
         }
+        
         if non > 0 {
             // A corner on the plane whose faces all went is dropped.
             s.mark.clear();
@@ -965,7 +975,9 @@ impl Poly {
                 }
             }
         }
+        
         self.update_bounds();
+        ph(8, &mut tt);
         Ok(true)
     }
 
