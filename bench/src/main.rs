@@ -251,7 +251,14 @@ fn cell(v: Option<&Value>) -> String {
 
 fn ratio(peer: Option<&Value>, ours: &Value) -> String {
     match (peer.and_then(ms), ms(ours)) {
-        (Some(p), Some(o)) if o > 0.0 && p > 0.0 => format!("{:.0}×", p / o),
+        (Some(p), Some(o)) if o > 0.0 && p > 0.0 => {
+            let r = p / o;
+            if r < 10.0 {
+                format!("{r:.2}×")
+            } else {
+                format!("{r:.0}×")
+            }
+        }
         _ => "—".into(),
     }
 }
