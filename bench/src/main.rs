@@ -269,7 +269,7 @@ fn svg(
     sizes: &[String],
     pieces: &[usize],
 ) -> String {
-    let (w, h, m) = (720.0, 440.0, 60.0);
+    let (w, h, m) = (760.0, 440.0, 80.0);
     let all: Vec<f64> = results
         .values()
         .chain(pinata.values())
