@@ -153,9 +153,11 @@ fn run_case(mesh_path: &Path, pieces: usize, repeat: usize) -> Result<(), String
     // Checked once, as at asset load; the frame that breaks it only fractures.
     let solid =
         Solid::new(load(mesh_path)?).map_err(|e| format!("{}: {e}", mesh_path.display()))?;
+    // One core, as the thesis's targets are stated.
     let opts = PlanarOptions {
         pieces,
         seed: 1,
+        parallel: false,
         ..Default::default()
     };
     let before = status_kib("VmRSS:");

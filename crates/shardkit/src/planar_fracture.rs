@@ -71,6 +71,9 @@ pub struct PlanarOptions {
     pub caps: CapOptions,
     /// Plane draws per piece before falling back to its centroid.
     pub max_attempts: u32,
+    /// Cut each round's pieces on several threads, when the crate's `parallel` feature
+    /// is on (it is ignored otherwise). The result is the same either way.
+    pub parallel: bool,
 }
 
 impl Default for PlanarOptions {
@@ -82,6 +85,7 @@ impl Default for PlanarOptions {
             normals: Normals::Random,
             caps: CapOptions::default(),
             max_attempts: 8,
+            parallel: true,
         }
     }
 }
@@ -265,6 +269,14 @@ fn cut_piece(piece: &Piece, options: &PlanarOptions, cut: &CutOptions) -> CutRes
 /// Cuts one round of pieces; each uses only its own random stream, so the order of the
 /// work does not change the result.
 fn cut_round(round: &[Piece], options: &PlanarOptions, cut: &CutOptions) -> Vec<CutResult> {
+    #[cfg(feature = "parallel")]
+    if options.parallel && round.len() > 1 {
+        use rayon::prelude::*;
+        return round
+            .par_iter()
+            .map(|p| cut_piece(p, options, cut))
+            .collect();
+    }
     round.iter().map(|p| cut_piece(p, options, cut)).collect()
 }
 

@@ -216,3 +216,37 @@ fn fragments_break_again() {
         check_fracture(f.mesh(), &opts, &format!("refracture {i}"), 20);
     }
 }
+
+/// With the `parallel` feature, a round's pieces are cut on several threads: the
+/// fragments must be the same as the serial run's, bit for bit.
+#[cfg(feature = "parallel")]
+#[test]
+fn parallel_and_serial_fragments_are_identical() {
+    for name in ["bunny", "torus", "box-with-hole"] {
+        let m = Solid::new(builtin::builtin(name).unwrap()).unwrap();
+        for pieces in [7, 64] {
+            let opts = PlanarOptions {
+                pieces,
+                seed: 11,
+                ..Default::default()
+            };
+            let par = fracture_planar(
+                &m,
+                &PlanarOptions {
+                    parallel: true,
+                    ..opts
+                },
+            )
+            .unwrap();
+            let ser = fracture_planar(
+                &m,
+                &PlanarOptions {
+                    parallel: false,
+                    ..opts
+                },
+            )
+            .unwrap();
+            assert_eq!(par, ser, "{name}/{pieces}");
+        }
+    }
+}
