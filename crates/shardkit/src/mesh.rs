@@ -423,6 +423,20 @@ impl MeshParts {
         }
     }
 
+    /// Makes room for `vertices` more vertices and `triangles` more triangles.
+    pub fn reserve(&mut self, vertices: usize, triangles: usize) {
+        self.positions.reserve(vertices);
+        if let Some(n) = &mut self.normals {
+            n.reserve(vertices);
+        }
+        if let Some(t) = &mut self.uvs {
+            t.reserve(vertices);
+        }
+        self.points.reserve(vertices);
+        self.triangles.reserve(triangles);
+        self.materials.reserve(triangles);
+    }
+
     /// Appends a copy of `src`'s vertex `v` as point `point`.
     #[inline]
     pub fn push_vertex_from(&mut self, src: &Mesh, v: usize, point: u32) {

@@ -316,6 +316,8 @@ struct SideBuilder {
     parts: MeshParts,
     /// Input vertex → piece vertex (valid for the vertices this side holds).
     remap: Vec<u32>,
+    /// The input vertices this side holds, in order; gathered once the cut is known.
+    held: Vec<u32>,
     /// Piece index of the first cut vertex.
     cut_base: u32,
     /// Global point (input points, then cut points) → piece point.
@@ -329,42 +331,48 @@ impl SideBuilder {
     /// plane; `triangles` is a capacity hint.
     fn new(mesh: &Mesh, vs: &[i8], own: i8, triangles: usize) -> SideBuilder {
         let mut remap = vec![0u32; mesh.positions.len()];
-        let mut sel: Vec<u32> = Vec::with_capacity(mesh.positions.len());
+        let mut held: Vec<u32> = Vec::with_capacity(mesh.positions.len());
         for (v, &s) in vs.iter().enumerate() {
             if s == own || s == 0 {
-                remap[v] = sel.len() as u32;
-                sel.push(v as u32);
+                remap[v] = held.len() as u32;
+                held.push(v as u32);
             }
         }
-        // Cut and cap vertices come later: a few per thousand, budget for them.
-        let nv = sel.len() + sel.len() / 16 + 64;
-        let mut b = SideBuilder {
-            parts: MeshParts::with_capacity(mesh, nv, triangles),
+        SideBuilder {
+            parts: MeshParts::with_capacity(mesh, 0, triangles),
             remap,
-            cut_base: sel.len() as u32,
+            cut_base: held.len() as u32,
+            held,
             point_remap: vec![u32::MAX; mesh.point_count as usize],
             segments: Vec::new(),
-        };
-        b.parts
-            .positions
-            .extend(sel.iter().map(|&v| mesh.positions[v as usize]));
-        if let (Some(out), Some(inp)) = (&mut b.parts.normals, &mesh.normals) {
-            out.extend(sel.iter().map(|&v| inp[v as usize]));
         }
-        if let (Some(out), Some(inp)) = (&mut b.parts.uvs, &mesh.uvs) {
-            out.extend(sel.iter().map(|&v| inp[v as usize]));
-        }
-        for &v in &sel {
-            let pt = b.point(mesh.points[v as usize]);
-            b.parts.points.push(pt);
-        }
-        b
     }
 
-    /// Appends every cut vertex (they follow the input vertices, from `cut_base` on).
-    fn add_cut_vertices(&mut self, cuts: &CutVertices, points: usize) {
-        debug_assert_eq!(self.parts.positions.len() as u32, self.cut_base);
+    /// Gathers the held input vertices, then appends every cut vertex (from `cut_base`
+    /// on). `crossing` straddling triangles make at most 3 parts each, and the cap about
+    /// one vertex and one triangle per boundary segment (one per straddling triangle), so
+    /// the buffers are sized once here.
+    fn add_vertices(&mut self, mesh: &Mesh, cuts: &CutVertices, points: usize, crossing: usize) {
+        let held = std::mem::take(&mut self.held);
+        self.parts.reserve(
+            held.len() + cuts.position.len() + crossing + 16,
+            4 * crossing + 16,
+        );
+        self.parts
+            .positions
+            .extend(held.iter().map(|&v| mesh.positions[v as usize]));
+        if let (Some(out), Some(inp)) = (&mut self.parts.normals, &mesh.normals) {
+            out.extend(held.iter().map(|&v| inp[v as usize]));
+        }
+        if let (Some(out), Some(inp)) = (&mut self.parts.uvs, &mesh.uvs) {
+            out.extend(held.iter().map(|&v| inp[v as usize]));
+        }
         self.point_remap.resize(points, u32::MAX);
+        for &v in &held {
+            let pt = self.point(mesh.points[v as usize]);
+            self.parts.points.push(pt);
+        }
+        debug_assert_eq!(self.parts.positions.len() as u32, self.cut_base);
         for k in 0..cuts.position.len() {
             let pt = self.point(cuts.point[k]);
             let n = cuts.normal.get(k).copied().unwrap_or_default();
@@ -457,7 +465,7 @@ fn coplanar_goes_below(mesh: &Mesh, plane: &Plane, tri: [u32; 3]) -> bool {
 fn assign(mesh: &Mesh, plane: &Plane, vs: &[i8]) -> (SideBuilder, SideBuilder, Vec<u32>) {
     let n = mesh.triangles.len();
     let below_share = vs.iter().filter(|&&s| s <= 0).count() as f64 / vs.len().max(1) as f64;
-    let hint = |share: f64| (n as f64 * share) as usize + n / 16 + 64;
+    let hint = |share: f64| (n as f64 * share) as usize + n / 8 + 256;
     let mut below = SideBuilder::new(mesh, vs, -1, hint(below_share));
     let mut above = SideBuilder::new(mesh, vs, 1, hint(1.0 - below_share));
     let mut crossing = Vec::new();
@@ -660,8 +668,8 @@ pub(crate) fn plane_split_traced(
     }
 
     let points = next_point as usize;
-    below.add_cut_vertices(&cuts, points);
-    above.add_cut_vertices(&cuts, points);
+    below.add_vertices(mesh, &cuts, points, crossing.len());
+    above.add_vertices(mesh, &cuts, points, crossing.len());
 
     // Split the straddling triangles.
     for (&t, &tc) in crossing.iter().zip(&tri_cuts) {
