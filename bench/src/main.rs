@@ -253,7 +253,8 @@ fn cell(v: Option<&Value>) -> String {
 
 fn ratio(peer: Option<&Value>, ours: &Value) -> String {
     match (peer.and_then(ms), ms(ours)) {
-        (Some(p), Some(o)) if o > 0.0 && p > 0.0 => {
+        // A peer case that took no measurable time (manifold3d's 1 piece does no cut).
+        (Some(p), Some(o)) if o > 0.0 && p >= 0.05 => {
             let r = p / o;
             if r < 10.0 {
                 format!("{r:.2}×")
