@@ -38,6 +38,7 @@ mod predicates;
 mod repair;
 mod self_intersections;
 mod solid;
+mod voronoi_cells;
 
 pub mod builtin;
 
@@ -58,3 +59,4 @@ pub use predicates::Sign;
 pub use repair::{repair, RepairError, RepairOptions, RepairReport};
 pub use self_intersections::self_intersections;
 pub use solid::Solid;
+pub use voronoi_cells::{voronoi_cells, VoronoiCell, VoronoiError};
