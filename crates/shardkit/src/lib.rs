@@ -2,14 +2,16 @@
 //!
 //! Cut any closed triangle mesh by a plane into closed pieces whose cut faces (caps)
 //! are triangulated by a constrained Delaunay triangulation; separate the pieces'
-//! islands; compute their mass properties from the true volume. Every sign test is
-//! exact ([`Sign`] comes from one predicates module built on Shewchuk's arithmetic).
+//! islands; compute their mass properties from the true volume; break a mesh into N
+//! fragments by repeated cuts. Every sign test is exact ([`Sign`] comes from one
+//! predicates module built on Shewchuk's arithmetic).
 //!
 //! ```
-//! use shardkit::{builtin, plane_split, split_islands, check_closed, volume, CutOptions, Plane};
+//! use shardkit::{builtin, check_closed, fracture_planar, plane_split, split_islands, volume};
+//! use shardkit::{CutOptions, PlanarOptions, Plane, Solid};
 //!
 //! let torus = builtin::torus(1.0, 0.4, 48, 24);
-//! // Cut the torus through its hole: each side is a closed piece of two arcs.
+//! // Cut the ring through its axis: each side is one closed C-shaped piece.
 //! let plane = Plane::new([0.0, 0.0, 0.0], [1.0, 0.0, 0.0]).unwrap();
 //! let split = plane_split(&torus, &plane, &CutOptions::default()).unwrap();
 //! let below = split.below.unwrap();
@@ -18,8 +20,13 @@
 //! check_closed(&above).unwrap();
 //! let total = volume(&below) + volume(&above);
 //! assert!((total - volume(&torus)).abs() < 1e-5 * volume(&torus));
-//! // Each half of a torus cut through its axis is one closed island (a C shape)...
 //! assert_eq!(split_islands(&below).len(), 1);
+//!
+//! // Check a mesh once, then break it into at least 20 closed fragments.
+//! let solid = Solid::new(torus).unwrap();
+//! let options = PlanarOptions { pieces: 20, seed: 7, ..Default::default() };
+//! let fragments = fracture_planar(&solid, &options).unwrap();
+//! assert!(fragments.len() >= 20);
 //! ```
 //!
 //! See `ARCHITECTURE.md` in the repository for how the modules fit together.
