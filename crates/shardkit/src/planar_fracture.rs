@@ -5,7 +5,7 @@
 //! with a random normal or one limited to chosen axes. Both sides (split into islands,
 //! thesis 3.5) go to the back. A plane that misses the piece, or meets a place where the
 //! mesh passes through itself, is drawn again; after `max_attempts` draws the piece's own
-//! centroid is used, so N pieces asked give at least N fragments whenever the pieces can
+//! centre is used, so N pieces asked give at least N fragments whenever the pieces can
 //! be cut at all.
 //!
 //! Cuts go level by level: the pieces cut in one round are the ones the FIFO would cut
@@ -26,9 +26,9 @@ use std::fmt;
 /// Where the cutting planes pass.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum CutPoint {
-    /// Through each piece's centroid.
+    /// Through each piece's centre (the mean of its distinct positions).
     Centre,
-    /// Through the impact point (falling back to the centroid for pieces it misses).
+    /// Through the impact point (falling back to the centre for pieces it misses).
     Impact([f64; 3]),
     /// Through the impact point moved by a uniform random offset within `radius`.
     NearImpact {
@@ -69,7 +69,7 @@ pub struct PlanarOptions {
     pub normals: Normals,
     /// How the inside faces are made.
     pub caps: CapOptions,
-    /// Plane draws per piece before falling back to its centroid.
+    /// Plane draws per piece before falling back to its centre.
     pub max_attempts: u32,
     /// Cut each round's pieces on several threads, when the crate's `parallel` feature
     /// is on (it is ignored otherwise). The result is the same either way.
@@ -169,29 +169,22 @@ impl SplitMix64 {
     }
 }
 
-/// The centre of a piece's volume (first moments only), or of its bounds if it has none.
-fn centroid(mesh: &Mesh) -> [f64; 3] {
-    let (lo, hi) = mesh.bounds();
-    let r = [0, 1, 2].map(|k| (lo[k] as f64 + hi[k] as f64) * 0.5);
-    let (mut v, mut m) = (0.0, [0.0f64; 3]);
-    for t in &mesh.triangles {
-        let [a, b, c] = t.map(|i| {
-            let p = mesh.positions[i as usize];
-            [p[0] as f64 - r[0], p[1] as f64 - r[1], p[2] as f64 - r[2]]
-        });
-        // Six times the signed volume of the tetrahedron (r, a, b, c).
-        let d = a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
-            + a[2] * (b[0] * c[1] - b[1] * c[0]);
-        v += d;
-        for k in 0..3 {
-            m[k] += d * (a[k] + b[k] + c[k]);
+/// The centre of a piece: the mean of its distinct positions (the points). It lies inside
+/// the piece's convex hull, and costs one pass over the vertices rather than over the
+/// triangles.
+fn centre(mesh: &Mesh) -> [f64; 3] {
+    let mut seen = vec![false; mesh.point_count()];
+    let mut sum = [0.0f64; 3];
+    let mut n = 0usize;
+    for (p, &point) in mesh.positions.iter().zip(&mesh.points) {
+        if !std::mem::replace(&mut seen[point as usize], true) {
+            for k in 0..3 {
+                sum[k] += p[k] as f64;
+            }
+            n += 1;
         }
     }
-    if v > 0.0 {
-        [0, 1, 2].map(|k| r[k] + m[k] / (4.0 * v))
-    } else {
-        r
-    }
+    sum.map(|c| c / n.max(1) as f64)
 }
 
 /// A piece in the queue: its number (which keys its random stream), its mesh, and whether
@@ -237,10 +230,11 @@ fn cut_piece(piece: &Piece, options: &PlanarOptions, cut: &CutOptions) -> CutRes
         Normals::Axes { x, y, z } => [x, y, z],
     };
     let attempts = options.max_attempts.max(1);
+    let middle = centre(piece);
     for attempt in 0..attempts * 2 {
         let fallback = attempt >= attempts;
         let origin = match (options.point, fallback) {
-            (CutPoint::Centre, _) | (_, true) => centroid(piece),
+            (CutPoint::Centre, _) | (_, true) => middle,
             (CutPoint::Impact(p), false) => p,
             (CutPoint::NearImpact { point, radius }, false) => {
                 let d = rng.in_ball([true; 3], false);
