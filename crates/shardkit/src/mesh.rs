@@ -368,6 +368,21 @@ impl Mesh {
         Mesh::from_buffers(b)
     }
 
+    /// The same mesh without the vertices no triangle uses (and their points); unchanged
+    /// if every vertex is used.
+    pub(crate) fn compacted(self) -> Mesh {
+        let mut used = vec![false; self.positions.len()];
+        for t in &self.triangles {
+            for &v in t {
+                used[v as usize] = true;
+            }
+        }
+        if used.iter().all(|&u| u) {
+            return self;
+        }
+        self.extract(&(0..self.triangles.len() as u32).collect::<Vec<_>>())
+    }
+
     /// The subset of triangles `tris` (indices into `self.triangles()`), with its
     /// vertices renumbered compactly in first-use order and its points kept as one point
     /// per position.
@@ -465,48 +480,7 @@ impl MeshParts {
 
     /// The finished mesh, without the vertices no triangle uses (and their points).
     pub fn finish_compact(self) -> Mesh {
-        let mut used = vec![false; self.positions.len()];
-        for t in &self.triangles {
-            for &v in t {
-                used[v as usize] = true;
-            }
-        }
-        if used.iter().all(|&u| u) {
-            return self.finish();
-        }
-        let mut remap = vec![u32::MAX; self.positions.len()];
-        let mut point_remap = vec![u32::MAX; self.point_count as usize];
-        let mut out = MeshParts {
-            positions: Vec::with_capacity(self.positions.len()),
-            normals: self.normals.as_ref().map(|_| Vec::new()),
-            uvs: self.uvs.as_ref().map(|_| Vec::new()),
-            triangles: Vec::with_capacity(self.triangles.len()),
-            materials: self.materials,
-            points: Vec::with_capacity(self.positions.len()),
-            point_count: 0,
-        };
-        for v in (0..self.positions.len()).filter(|&v| used[v]) {
-            remap[v] = out.positions.len() as u32;
-            out.positions.push(self.positions[v]);
-            if let (Some(o), Some(i)) = (&mut out.normals, &self.normals) {
-                o.push(i[v]);
-            }
-            if let (Some(o), Some(i)) = (&mut out.uvs, &self.uvs) {
-                o.push(i[v]);
-            }
-            let p = &mut point_remap[self.points[v] as usize];
-            if *p == u32::MAX {
-                *p = out.point_count;
-                out.point_count += 1;
-            }
-            out.points.push(*p);
-        }
-        out.triangles = self
-            .triangles
-            .iter()
-            .map(|t| t.map(|v| remap[v as usize]))
-            .collect();
-        out.finish()
+        self.finish().compacted()
     }
 
     /// The finished mesh.

@@ -328,8 +328,8 @@ struct SideBuilder {
 
 impl SideBuilder {
     /// The side holding the input vertices on side `own` (-1 below, 1 above) or on the
-    /// plane; `triangles` is a capacity hint.
-    fn new(mesh: &Mesh, vs: &[i8], own: i8, triangles: usize) -> SideBuilder {
+    /// plane, with room for triangles in proportion to the vertices it holds.
+    fn new(mesh: &Mesh, vs: &[i8], own: i8) -> SideBuilder {
         let mut remap = vec![0u32; mesh.positions.len()];
         let mut held: Vec<u32> = Vec::with_capacity(mesh.positions.len());
         for (v, &s) in vs.iter().enumerate() {
@@ -338,6 +338,8 @@ impl SideBuilder {
                 held.push(v as u32);
             }
         }
+        let n = mesh.triangles.len();
+        let triangles = n * held.len() / vs.len().max(1) + n / 8 + 256;
         SideBuilder {
             parts: MeshParts::with_capacity(mesh, 0, triangles),
             remap,
@@ -463,11 +465,8 @@ fn coplanar_goes_below(mesh: &Mesh, plane: &Plane, tri: [u32; 3]) -> bool {
 /// the plane into the side it bounds), recording on-plane edges as cap segments. Returns
 /// both sides and the straddling triangles.
 fn assign(mesh: &Mesh, plane: &Plane, vs: &[i8]) -> (SideBuilder, SideBuilder, Vec<u32>) {
-    let n = mesh.triangles.len();
-    let below_share = vs.iter().filter(|&&s| s <= 0).count() as f64 / vs.len().max(1) as f64;
-    let hint = |share: f64| (n as f64 * share) as usize + n / 8 + 256;
-    let mut below = SideBuilder::new(mesh, vs, -1, hint(below_share));
-    let mut above = SideBuilder::new(mesh, vs, 1, hint(1.0 - below_share));
+    let mut below = SideBuilder::new(mesh, vs, -1);
+    let mut above = SideBuilder::new(mesh, vs, 1);
     let mut crossing = Vec::new();
     // Triangles touching the plane (on-plane vertices), handled after the fast loop.
     let mut touching = Vec::new();

@@ -164,10 +164,7 @@ fn close_holes(mesh: &Mesh, max_edges: usize, mut report: RepairReport) -> (Mesh
     let (loops, stray) = boundary_loops(mesh);
     if loops.is_empty() {
         report.holes_left += usize::from(stray > 0);
-        return (
-            mesh.extract(&(0..mesh.triangles.len() as u32).collect::<Vec<_>>()),
-            report,
-        );
+        return (mesh.clone().compacted(), report);
     }
     // A representative vertex and material per point.
     let mut rep = vec![u32::MAX; mesh.point_count()];
