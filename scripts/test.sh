@@ -4,5 +4,8 @@
 # ../shared/meshes skip with a message where it is absent.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo test --workspace --all-targets "$@"
-cargo test --workspace --doc
+# Every feature on, so that the core's `parallel` and `hulls` code is tested too; then the
+# core alone with none, as the wasm build uses it.
+cargo test --workspace --all-targets --all-features "$@"
+cargo test -p shardkit --no-default-features --lib
+cargo test --workspace --doc --all-features

@@ -2,8 +2,11 @@
 //! Bunny sizes — fracture time, total vertices and total triangles for 1 to 400
 //! fragments — with shardkit, and in the same run with the peers that run here
 //! (three-pinata under Node, manifold3d under Python; see `bench/peers`), printing the
-//! ratio. It writes the tables as Markdown beside the thesis's counts, and the thesis's
-//! Figure 6.2 (time against pieces, one line per size) as SVG.
+//! ratio. It does so for planar fracture (the thesis's method; three-pinata's `simple`,
+//! manifold3d's plane splits) and for 3D Voronoi fracture (three-pinata's `voronoi`;
+//! manifold3d has none). It writes the tables as Markdown beside the thesis's counts, and
+//! the thesis's Figure 6.2 (time against pieces, one line per size) as SVG, once per
+//! method: `figure-6-2.svg` (planar) and `figure-6-2-voronoi.svg`.
 //!
 //! Each shardkit case runs in a child process of its own, so that its peak resident
 //! memory is its own: the working memory of a fracture (peak, less the memory after
@@ -11,11 +14,20 @@
 //!
 //! ```sh
 //! cargo run --release -p shardkit-bench -- [--meshes DIR] [--sizes reduced,small,medium,large]
-//!     [--pieces 1,10,50,100,200,400] [--repeat 5] [--peers] [--out DIR]
+//!     [--pieces 1,10,50,100,200,400] [--methods planar,voronoi] [--repeat 5] [--peers]
+//!     [--peer-timeout-s 60] [--out DIR]
 //! ```
+//!
+//! A Voronoi case's time includes drawing its random sites inside the mesh (an exact
+//! point-in-mesh test per draw), as the fracture call does it; that step is also timed on
+//! its own, once, and shown as "sites ms". A peer case is limited to `--peer-timeout-s`
+//! (loading and all its repeats together); one that ran out shows "timeout".
 
 use serde_json::{json, Value};
-use shardkit::{fracture_planar, Mesh, MeshBuffers, PlanarOptions, Solid};
+use shardkit::{
+    fracture_planar, fracture_voronoi, voronoi_sites, FractureError, Fragment, Mesh, MeshBuffers,
+    PlanarOptions, Sites, Solid, VoronoiOptions,
+};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -29,6 +41,11 @@ const SIZES: [(&str, &str); 4] = [
     ("large", "Large"),
 ];
 const PIECES: [usize; 6] = [1, 10, 50, 100, 200, 400];
+/// The methods, in the order their tables are written: (name, table title).
+const METHODS: [(&str, &str); 2] = [
+    ("planar", "Planar fracture of the thesis bunnies"),
+    ("voronoi", "3D Voronoi fracture of the thesis bunnies"),
+];
 /// The thesis's total vertices over all fragments (section 6), by size and pieces.
 const THESIS_VERTICES: [[u64; 6]; 4] = [
     [22_688, 31_723, 54_926, 67_694, 108_478, 163_241],
@@ -52,11 +69,17 @@ struct Args {
     meshes: PathBuf,
     sizes: Vec<String>,
     pieces: Vec<usize>,
+    methods: Vec<String>,
     repeat: usize,
     peers: bool,
+    peer_timeout_s: u64,
     out: PathBuf,
-    child: Option<(PathBuf, usize)>,
+    /// In a child process: the mesh, the pieces and the method of its one case.
+    child: Option<(PathBuf, usize, String)>,
 }
+
+/// Results by (method, mesh size, pieces).
+type Results = BTreeMap<(String, String, usize), Value>;
 
 fn repo_root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
@@ -67,14 +90,17 @@ fn parse_args() -> Result<Args, String> {
         meshes: repo_root().join("../shared/meshes"),
         sizes: SIZES.iter().map(|s| s.0.to_string()).collect(),
         pieces: PIECES.to_vec(),
+        methods: METHODS.iter().map(|m| m.0.to_string()).collect(),
         repeat: 5,
         peers: false,
+        peer_timeout_s: 60,
         out: repo_root().join("target/thesis-table"),
         child: None,
     };
     let mut it = std::env::args().skip(1);
     let mut child_mesh = None;
     let mut child_pieces = None;
+    let mut child_method = None;
     while let Some(k) = it.next() {
         let mut val = || it.next().ok_or_else(|| format!("{k} needs a value"));
         match k.as_str() {
@@ -86,20 +112,44 @@ fn parse_args() -> Result<Args, String> {
                     .map(|x| x.parse().map_err(|e| format!("--pieces {x}: {e}")))
                     .collect::<Result<_, _>>()?
             }
+            "--methods" => a.methods = val()?.split(',').map(str::to_string).collect(),
             "--repeat" => a.repeat = val()?.parse().map_err(|e| format!("--repeat: {e}"))?,
             "--peers" => a.peers = true,
+            "--peer-timeout-s" => {
+                a.peer_timeout_s = val()?
+                    .parse()
+                    .map_err(|e| format!("--peer-timeout-s: {e}"))?
+            }
             "--out" => a.out = PathBuf::from(val()?),
             "--child-mesh" => child_mesh = Some(PathBuf::from(val()?)),
             "--child-pieces" => child_pieces = Some(val()?.parse().map_err(|e| format!("{e}"))?),
+            "--child-method" => child_method = Some(val()?),
             "--bench" => {} // passed by `cargo bench`
             other => return Err(format!("unknown argument {other}")),
         }
     }
+    if let Some(m) = a
+        .methods
+        .iter()
+        .find(|m| !METHODS.iter().any(|k| k.0 == m.as_str()))
+    {
+        return Err(format!("--methods {m}: planar or voronoi"));
+    }
+    if a.methods.is_empty() {
+        return Err("--methods is empty".into());
+    }
     if let (Some(m), Some(p)) = (child_mesh, child_pieces) {
-        a.child = Some((m, p));
+        let method = child_method.unwrap_or_else(|| "planar".into());
+        if !METHODS.iter().any(|k| k.0 == method) {
+            return Err(format!("--child-method {method}: planar or voronoi"));
+        }
+        a.child = Some((m, p, method));
     }
     if a.repeat == 0 {
         return Err("--repeat must be at least 1".into());
+    }
+    if a.peer_timeout_s == 0 {
+        return Err("--peer-timeout-s must be at least 1".into());
     }
     Ok(a)
 }
@@ -149,35 +199,49 @@ fn mesh_bytes(m: &Mesh) -> u64 {
 }
 
 /// One case, in this (child) process: prints one JSON line.
-fn run_case(mesh_path: &Path, pieces: usize, repeat: usize) -> Result<(), String> {
+fn run_case(mesh_path: &Path, pieces: usize, method: &str, repeat: usize) -> Result<(), String> {
     // Checked once, as at asset load; the frame that breaks it only fractures.
     let solid =
         Solid::new(load(mesh_path)?).map_err(|e| format!("{}: {e}", mesh_path.display()))?;
     // One core, as the thesis's targets are stated.
-    let opts = PlanarOptions {
+    let planar = PlanarOptions {
         pieces,
         seed: 1,
         parallel: false,
         ..Default::default()
     };
+    let sites = Sites::Uniform { count: pieces };
+    let voronoi = VoronoiOptions {
+        sites: sites.clone(),
+        seed: 1,
+        parallel: false,
+        ..Default::default()
+    };
+    let fracture = || -> Result<Vec<Fragment>, FractureError> {
+        if method == "voronoi" {
+            fracture_voronoi(&solid, &voronoi)
+        } else {
+            fracture_planar(&solid, &planar)
+        }
+    };
     let before = status_kib("VmRSS:");
     let t = Instant::now();
-    let frags = fracture_planar(&solid, &opts).map_err(|e| e.to_string())?;
+    let frags = fracture().map_err(|e| e.to_string())?;
     let first = t.elapsed().as_secs_f64() * 1e3;
     let peak = status_kib("VmHWM:");
     let out_bytes: u64 = frags.iter().map(|f| mesh_bytes(f.mesh())).sum();
     let mut times = vec![first];
     for _ in 1..repeat {
         let t = Instant::now();
-        let f = fracture_planar(&solid, &opts).map_err(|e| e.to_string())?;
+        let f = fracture().map_err(|e| e.to_string())?;
         times.push(t.elapsed().as_secs_f64() * 1e3);
         std::hint::black_box(f);
     }
     times.sort_by(f64::total_cmp);
     let working_kib = peak.saturating_sub(before).saturating_sub(out_bytes / 1024);
-    let line = json!({
+    let mut line = json!({
         "peer": "shardkit",
-        "method": "planar",
+        "method": method,
         "pieces": pieces,
         "median_ms": times[times.len() / 2],
         "min_ms": times[0],
@@ -185,20 +249,30 @@ fn run_case(mesh_path: &Path, pieces: usize, repeat: usize) -> Result<(), String
         "vertices": frags.iter().map(|f| f.mesh().vertex_count()).sum::<usize>(),
         "positions": frags.iter().map(|f| f.mesh().point_count()).sum::<usize>(),
         "triangles": frags.iter().map(|f| f.mesh().triangle_count()).sum::<usize>(),
+        "volume": frags.iter().map(|f| f.mass.volume).sum::<f64>(),
         "max_rss_kb": peak,
         "rss_before_kb": before,
         "output_kib": out_bytes / 1024,
         "working_kib": working_kib,
     });
+    if method == "voronoi" {
+        // The site draw inside the fracture call, on its own, once (after the peak was
+        // read, so that it does not touch it).
+        let t = Instant::now();
+        let s = voronoi_sites(solid.mesh(), &sites, 1).map_err(|e| e.to_string())?;
+        line["sites_ms"] = json!(t.elapsed().as_secs_f64() * 1e3);
+        line["sites"] = json!(s.len());
+    }
     println!("{line}");
     Ok(())
 }
 
-fn spawn_case(mesh: &Path, pieces: usize, repeat: usize) -> Value {
+fn spawn_case(mesh: &Path, pieces: usize, method: &str, repeat: usize) -> Value {
     let exe = std::env::current_exe().unwrap_or_else(|_| PathBuf::from("thesis-table"));
     let out = Command::new(exe)
         .args(["--child-mesh", &mesh.display().to_string()])
         .args(["--child-pieces", &pieces.to_string()])
+        .args(["--child-method", method])
         .args(["--repeat", &repeat.to_string()])
         .output();
     match out {
@@ -212,8 +286,9 @@ fn spawn_case(mesh: &Path, pieces: usize, repeat: usize) -> Value {
     }
 }
 
-/// Runs a peer script; returns its JSON lines keyed by (mesh size, pieces).
-fn run_peer(cmd: &mut Command, what: &str) -> BTreeMap<(String, usize), Value> {
+/// Runs a peer script; returns its JSON lines keyed by (our method, mesh size, pieces),
+/// the peers' `simple` being our `planar`.
+fn run_peer(cmd: &mut Command, what: &str) -> Results {
     let mut map = BTreeMap::new();
     match cmd.output() {
         Ok(o) => {
@@ -224,8 +299,13 @@ fn run_peer(cmd: &mut Command, what: &str) -> BTreeMap<(String, usize), Value> {
                 let (Some(mesh), Some(p)) = (v["mesh"].as_str(), v["pieces"].as_u64()) else {
                     continue;
                 };
+                let method = match v["method"].as_str().unwrap_or("simple") {
+                    "simple" => "planar",
+                    m => m,
+                }
+                .to_string();
                 let size = mesh.trim_start_matches("bunny-").to_string();
-                map.insert((size, p as usize), v);
+                map.insert((method, size, p as usize), v);
             }
             if map.is_empty() {
                 eprintln!(
@@ -245,7 +325,14 @@ fn ms(v: &Value) -> Option<f64> {
 
 fn cell(v: Option<&Value>) -> String {
     match v {
-        Some(v) if v.get("error").is_some() => "error".into(),
+        Some(v) if v.get("error").is_some() => {
+            let e = v["error"].as_str().unwrap_or("");
+            if e.starts_with("timeout") {
+                "timeout".into()
+            } else {
+                "error".into()
+            }
+        }
         Some(v) => ms(v).map_or("—".into(), |m| format!("{m:.1}")),
         None => "—".into(),
     }
@@ -266,17 +353,26 @@ fn ratio(peer: Option<&Value>, ours: &Value) -> String {
     }
 }
 
+/// The thesis's Figure 6.2 for one method: time against pieces, one line per size,
+/// shardkit solid and three-pinata dashed.
 fn svg(
-    results: &BTreeMap<(String, usize), Value>,
-    pinata: &BTreeMap<(String, usize), Value>,
+    title: &str,
+    method: &str,
+    results: &Results,
+    pinata: &Results,
     sizes: &[String],
     pieces: &[usize],
 ) -> String {
+    let get = |map: &Results, size: &str, p: usize| {
+        map.get(&(method.to_string(), size.to_string(), p))
+            .and_then(ms)
+    };
     let (w, h, m) = (760.0, 440.0, 80.0);
     let all: Vec<f64> = results
-        .values()
-        .chain(pinata.values())
-        .filter_map(ms)
+        .iter()
+        .chain(pinata.iter())
+        .filter(|((m, _, _), _)| m == method)
+        .filter_map(|(_, v)| ms(v))
         .filter(|&x| x > 0.0)
         .collect();
     let (lo, hi) = (
@@ -298,8 +394,9 @@ fn svg(
     let y = |t: f64| h - m - (h - 2.0 * m) * ((t.max(1e-3).log10() - lo) / (hi - lo).max(1.0));
     let colors = ["#1b9e77", "#d95f02", "#7570b3", "#e7298a"];
     let mut s = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{}\" y=\"20\" text-anchor=\"middle\">Fracture time against pieces (thesis Fig. 6.2): shardkit solid, three-pinata dashed</text>\n",
-        w / 2.0
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{}\" y=\"20\" text-anchor=\"middle\">{}</text>\n",
+        w / 2.0,
+        escape(title)
     );
     let _ = writeln!(
         s,
@@ -349,11 +446,7 @@ fn svg(
         for (map, dash) in [(results, ""), (pinata, " stroke-dasharray=\"6 4\"")] {
             let pts: Vec<String> = pieces
                 .iter()
-                .filter_map(|&p| {
-                    map.get(&(size.clone(), p))
-                        .and_then(ms)
-                        .map(|t| format!("{:.1},{:.1}", x(p), y(t)))
-                })
+                .filter_map(|&p| get(map, size, p).map(|t| format!("{:.1},{:.1}", x(p), y(t))))
                 .collect();
             if pts.len() > 1 {
                 let _ = writeln!(s, "<polyline points=\"{}\" fill=\"none\" stroke=\"{c}\" stroke-width=\"2\"{dash}/>", pts.join(" "));
@@ -370,6 +463,13 @@ fn svg(
     s
 }
 
+/// `s` with the characters XML gives a meaning escaped.
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
 fn main() -> ExitCode {
     let args = match parse_args() {
         Ok(a) => a,
@@ -378,8 +478,8 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    if let Some((mesh, pieces)) = &args.child {
-        return match run_case(mesh, *pieces, args.repeat) {
+    if let Some((mesh, pieces, method)) = &args.child {
+        return match run_case(mesh, *pieces, method, args.repeat) {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {
                 eprintln!("{e}");
@@ -394,17 +494,26 @@ fn main() -> ExitCode {
         );
         return ExitCode::SUCCESS;
     }
-    let mut ours = BTreeMap::new();
+    // The methods asked, in the order of their tables.
+    let methods: Vec<(&str, &str)> = METHODS
+        .iter()
+        .copied()
+        .filter(|(m, _)| args.methods.iter().any(|a| a == m))
+        .collect();
+    let asked = |m: &str| methods.iter().any(|k| k.0 == m);
+    let mut ours = Results::new();
     for size in &args.sizes {
         let path = args.meshes.join(format!("bunny-{size}.obj"));
         if !path.is_file() {
             eprintln!("SKIP: {} absent", path.display());
             continue;
         }
-        for &p in &args.pieces {
-            let v = spawn_case(&path, p, args.repeat);
-            eprintln!("shardkit bunny-{size} {p}: {v}");
-            ours.insert((size.clone(), p), v);
+        for &(method, _) in &methods {
+            for &p in &args.pieces {
+                let v = spawn_case(&path, p, method, args.repeat);
+                eprintln!("shardkit {method} bunny-{size} {p}: {v}");
+                ours.insert((method.to_string(), size.clone(), p), v);
+            }
         }
     }
     let list = |v: &[usize]| {
@@ -413,34 +522,38 @@ fn main() -> ExitCode {
             .collect::<Vec<_>>()
             .join(",")
     };
-    let (mut pinata, mut manifold) = (BTreeMap::new(), BTreeMap::new());
+    let timeout_ms = (args.peer_timeout_s * 1000).to_string();
+    let (mut pinata, mut manifold) = (Results::new(), Results::new());
     if args.peers {
         let peers = repo_root().join("bench/peers");
+        let pinata_methods: Vec<&str> = methods
+            .iter()
+            .map(|&(m, _)| if m == "planar" { "simple" } else { m })
+            .collect();
         pinata = run_peer(
             Command::new("node")
                 .arg(peers.join("three-pinata.mjs"))
                 .args(["--meshes", &args.meshes.display().to_string()])
                 .args(["--sizes", &args.sizes.join(",")])
                 .args(["--pieces", &list(&args.pieces)])
-                .args(["--methods", "simple", "--repeat", "3"]),
+                .args(["--methods", &pinata_methods.join(",")])
+                .args(["--repeat", "3", "--timeout-ms", &timeout_ms]),
             "three-pinata",
         );
-        manifold = run_peer(
-            Command::new("python3")
-                .arg(peers.join("manifold.py"))
-                .args(["--meshes", &args.meshes.display().to_string()])
-                .args(["--sizes", &args.sizes.join(",")])
-                .args(["--pieces", &list(&args.pieces)])
-                .args(["--repeat", "3"]),
-            "manifold3d",
-        );
+        // manifold3d has planar fracture only.
+        if asked("planar") {
+            manifold = run_peer(
+                Command::new("python3")
+                    .arg(peers.join("manifold.py"))
+                    .args(["--meshes", &args.meshes.display().to_string()])
+                    .args(["--sizes", &args.sizes.join(",")])
+                    .args(["--pieces", &list(&args.pieces)])
+                    .args(["--repeat", "3", "--timeout-ms", &timeout_ms]),
+                "manifold3d",
+            );
+        }
     }
 
-    let mut md = String::from("# Planar fracture of the thesis bunnies\n\n");
-    md.push_str(
-        "Median time (ms) over the repeats; ratio = peer time / shardkit time, same run.\n\n",
-    );
-    md.push_str("| mesh | pieces | shardkit ms | three-pinata ms | ratio | manifold3d ms | ratio | fragments | peak RSS MiB | working / output |\n|---|---|---|---|---|---|---|---|---|---|\n");
     // In the thesis's order of sizes, then pieces.
     let rank = |s: &str| {
         SIZES
@@ -448,81 +561,150 @@ fn main() -> ExitCode {
             .position(|(k, _)| *k == s)
             .unwrap_or(SIZES.len())
     };
-    let mut rows: Vec<_> = ours.iter().collect();
-    rows.sort_by_key(|((size, p), _)| (rank(size), *p));
-    for ((size, p), v) in rows {
-        let key = (size.clone(), *p);
-        let work = match (v["working_kib"].as_f64(), v["output_kib"].as_f64()) {
-            (Some(w), Some(o)) if o > 0.0 => format!("{:.2}", w / o),
-            _ => "—".into(),
-        };
+    let thesis = |p: usize| PIECES.iter().position(|&q| q == p);
+    let field = |v: Option<&Value>, k: &str| {
+        v.and_then(|v| v.get(k))
+            .map_or("—".into(), |x| x.to_string())
+    };
+    let mut md = String::new();
+    for &(method, title) in &methods {
+        let voronoi = method == "voronoi";
+        let _ = write!(md, "{}# {title}\n\n", if md.is_empty() { "" } else { "\n" });
         let _ = writeln!(
             md,
-            "| bunny-{size} | {p} | {} | {} | {} | {} | {} | {} | {:.1} | {work} |",
-            cell(Some(v)),
-            cell(pinata.get(&key)),
-            ratio(pinata.get(&key), v),
-            cell(manifold.get(&key)),
-            ratio(manifold.get(&key), v),
-            v["fragments"],
-            v["max_rss_kb"].as_f64().unwrap_or(0.0) / 1024.0,
+            "Median time (ms) over the repeats; ratio = peer time / shardkit time, same run. \
+             A peer case is limited to {} s (loading and all its repeats together).\n",
+            args.peer_timeout_s
         );
-    }
-    let counts = |title: &str, cell: &dyn Fn(usize, usize, Option<&Value>) -> String| {
-        let mut t = format!("\n## {title}\n\n| mesh |");
-        for p in &args.pieces {
-            let _ = write!(t, " {p} |");
+        if voronoi {
+            md.push_str(
+                "shardkit's time includes drawing the random sites inside the mesh (an exact \
+                 point-in-mesh test per draw); \"sites ms\" is that step alone, timed once. \
+                 three-pinata draws its sites in the bounding box, so cells outside the bunny \
+                 give no fragment.\n\n",
+            );
+            md.push_str("| mesh | pieces | shardkit ms | sites ms | three-pinata ms | ratio | fragments | three-pinata fragments | peak RSS MiB | working / output |\n|---|---|---|---|---|---|---|---|---|---|\n");
+        } else {
+            md.push_str("| mesh | pieces | shardkit ms | three-pinata ms | ratio | manifold3d ms | ratio | fragments | peak RSS MiB | working / output |\n|---|---|---|---|---|---|---|---|---|---|\n");
         }
-        let _ = writeln!(t, "\n|---|{}", "---|".repeat(args.pieces.len()));
-        for (si, (size, label)) in SIZES.iter().enumerate() {
-            if !args.sizes.iter().any(|s| s == size) {
-                continue;
+        let mut rows: Vec<_> = ours.iter().filter(|((m, _, _), _)| m == method).collect();
+        rows.sort_by_key(|((_, size, p), _)| (rank(size), *p));
+        for (key, v) in rows {
+            let (_, size, p) = key;
+            let work = match (v["working_kib"].as_f64(), v["output_kib"].as_f64()) {
+                (Some(w), Some(o)) if o > 0.0 => format!("{:.2}", w / o),
+                _ => "—".into(),
+            };
+            let frags = field(Some(v), "fragments");
+            let rss = v["max_rss_kb"].as_f64().unwrap_or(0.0) / 1024.0;
+            if voronoi {
+                let sites = v["sites_ms"]
+                    .as_f64()
+                    .map_or("—".into(), |t| format!("{t:.1}"));
+                let pf = pinata
+                    .get(key)
+                    .and_then(|v| v["fragments"].as_u64())
+                    .map_or("—".into(), |n| n.to_string());
+                let _ = writeln!(
+                    md,
+                    "| bunny-{size} | {p} | {} | {sites} | {} | {} | {frags} | {pf} | {rss:.1} | {work} |",
+                    cell(Some(v)),
+                    cell(pinata.get(key)),
+                    ratio(pinata.get(key), v),
+                );
+            } else {
+                let _ = writeln!(
+                    md,
+                    "| bunny-{size} | {p} | {} | {} | {} | {} | {} | {frags} | {rss:.1} | {work} |",
+                    cell(Some(v)),
+                    cell(pinata.get(key)),
+                    ratio(pinata.get(key), v),
+                    cell(manifold.get(key)),
+                    ratio(manifold.get(key), v),
+                );
             }
-            let _ = write!(t, "| {label} |");
-            for &p in &args.pieces {
-                let _ = write!(t, " {} |", cell(si, p, ours.get(&(size.to_string(), p))));
-            }
-            t.push('\n');
         }
-        t
-    };
-    let thesis = |p: usize| PIECES.iter().position(|&q| q == p);
-    let field = |v: Option<&Value>, k: &str| v.map_or("—".into(), |v| v[k].to_string());
-    md.push_str(&counts(
-        "Total vertices over all fragments: render vertices (unique positions) vs the thesis",
-        &|si, p, v| {
+        let counts = |title: &str, cell: &dyn Fn(usize, usize, Option<&Value>) -> String| {
+            let mut t = format!("\n## {title}\n\n| mesh |");
+            for p in &args.pieces {
+                let _ = write!(t, " {p} |");
+            }
+            let _ = writeln!(t, "\n|---|{}", "---|".repeat(args.pieces.len()));
+            for (si, (size, label)) in SIZES.iter().enumerate() {
+                if !args.sizes.iter().any(|s| s == size) {
+                    continue;
+                }
+                let _ = write!(t, "| {label} |");
+                for &p in &args.pieces {
+                    let v = ours.get(&(method.to_string(), size.to_string(), p));
+                    let _ = write!(t, " {} |", cell(si, p, v));
+                }
+                t.push('\n');
+            }
+            t
+        };
+        let (vertices_title, triangles_title) = if voronoi {
+            (
+                "3D Voronoi: total vertices over all fragments: render vertices (unique \
+                 positions) vs the thesis's counts, which are for its planar method (for \
+                 reference only)",
+                "3D Voronoi: total triangles over all fragments vs the thesis's counts, which \
+                 are for its planar method (for reference only; * flagged as slips)",
+            )
+        } else {
+            (
+                "Total vertices over all fragments: render vertices (unique positions) vs the \
+                 thesis",
+                "Total triangles over all fragments vs the thesis (* flagged as slips)",
+            )
+        };
+        md.push_str(&counts(vertices_title, &|si, p, v| {
             let th = thesis(p).map_or("—".into(), |i| THESIS_VERTICES[si][i].to_string());
             format!(
                 "{} ({}) vs {th}",
                 field(v, "vertices"),
                 field(v, "positions")
             )
-        },
-    ));
-    md.push_str(&counts(
-        "Total triangles over all fragments vs the thesis (* flagged as slips)",
-        &|si, p, v| {
+        }));
+        md.push_str(&counts(triangles_title, &|si, p, v| {
             let th = thesis(p).map_or("—", |i| THESIS_TRIANGLES[si][i]);
             format!("{} vs {th}", field(v, "triangles"))
-        },
-    ));
+        }));
+    }
     println!("{md}");
-    if let Err(e) = std::fs::create_dir_all(&args.out)
-        .and_then(|()| std::fs::write(args.out.join("thesis-table.md"), &md))
-        .and_then(|()| {
-            std::fs::write(
-                args.out.join("figure-6-2.svg"),
-                svg(&ours, &pinata, &args.sizes, &args.pieces),
+    let mut written = vec!["thesis-table.md".to_string()];
+    let mut figures = Vec::new();
+    for &(method, _) in &methods {
+        let (file, title) = if method == "voronoi" {
+            (
+                "figure-6-2-voronoi.svg",
+                "3D Voronoi fracture time against pieces (as thesis Fig. 6.2): shardkit solid, three-pinata dashed",
             )
-        })
-    {
+        } else {
+            (
+                "figure-6-2.svg",
+                "Fracture time against pieces (thesis Fig. 6.2): shardkit solid, three-pinata dashed",
+            )
+        };
+        figures.push((
+            file,
+            svg(title, method, &ours, &pinata, &args.sizes, &args.pieces),
+        ));
+        written.push(file.to_string());
+    }
+    let write = || -> std::io::Result<()> {
+        std::fs::create_dir_all(&args.out)?;
+        std::fs::write(args.out.join("thesis-table.md"), &md)?;
+        for (file, text) in &figures {
+            std::fs::write(args.out.join(file), text)?;
+        }
+        Ok(())
+    };
+    if let Err(e) = write() {
         eprintln!("thesis-table: cannot write {}: {e}", args.out.display());
         return ExitCode::from(1);
     }
-    println!(
-        "wrote {}/thesis-table.md and figure-6-2.svg",
-        args.out.display()
-    );
+    println!("wrote {}: {}", args.out.display(), written.join(", "));
     if ours.values().any(|v| v.get("error").is_some()) {
         return ExitCode::from(1);
     }

@@ -3,12 +3,21 @@
 
 mod obj;
 
+/// `println!` that ignores a closed stdout (`shardkit ... | head`) instead of panicking.
+macro_rules! outln {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($t)*);
+    }};
+}
+
 use clap::{Parser, Subcommand};
 use serde_json::{json, Value};
 use shardkit::{
-    builtin, check_closed, check_degenerate, fracture_planar, inspect, plane_split, repair,
-    split_islands, volume, CutOptions, CutPoint, Mesh, MeshReport, Normals, PlanarOptions, Plane,
-    RepairOptions, Solid,
+    builtin, check_closed, check_degenerate, fracture, inspect, plane_split, repair, split_islands,
+    volume, CutOptions, CutPoint, GlassOptions, GlassPattern, Mesh, MeshReport,
+    Method as FractureMethod, Normals, PatternOptions, PlanarOptions, Plane, RepairOptions, Sites,
+    Solid, VoronoiOptions,
 };
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -56,18 +65,29 @@ enum Command {
         /// How to break it.
         #[arg(long, value_enum, default_value_t = Method::Planar)]
         method: Method,
-        /// How many fragments (at least).
+        /// How many fragments: at least this many for planar; the number of sites for
+        /// voronoi; about this many pattern sites for glass.
         #[arg(long, default_value_t = 8)]
         pieces: usize,
-        /// Seed of the random planes.
+        /// Seed of the random planes or sites.
         #[arg(long, default_value_t = 0)]
         seed: u64,
-        /// Impact point X,Y,Z: cuts pass through it (or near it, with --radius).
+        /// Impact point X,Y,Z. Planar: cuts pass through it (or near it, with --radius).
+        /// Voronoi: sites cluster within --radius of it. Glass: the pattern's centre
+        /// (default: the centre of mass).
         #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
         impact: Option<[f64; 3]>,
-        /// Cuts pass within this distance of the impact point.
+        /// Planar: cuts pass within this distance of the impact point. Voronoi: sites lie
+        /// within it (default: half the mesh's size). Glass: the pattern's radius
+        /// (default: half the pane's size).
         #[arg(long)]
         radius: Option<f64>,
+        /// Voronoi with --impact: how strongly sites cluster at the impact point (0 or more).
+        #[arg(long, default_value_t = 1.0)]
+        falloff: f64,
+        /// Glass: the pane's normal X,Y,Z (default: its thin direction).
+        #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
+        normal: Option<[f64; 3]>,
         /// Axes the plane normals may use, e.g. "xz" for a wall standing in the xz plane.
         #[arg(long, default_value = "xyz")]
         axes: String,
@@ -113,6 +133,26 @@ enum Command {
 enum Method {
     /// Repeated plane cuts (thesis 3.4).
     Planar,
+    /// 3D Voronoi cells of random sites inside the mesh (clustered at --impact if given).
+    Voronoi,
+    /// A radial and concentric glass pattern placed at the impact point, through the
+    /// thickness of a thin object (thesis 4).
+    Glass,
+}
+
+impl Method {
+    fn name(self) -> &'static str {
+        match self {
+            Method::Planar => "planar",
+            Method::Voronoi => "voronoi",
+            Method::Glass => "glass",
+        }
+    }
+}
+
+/// The centre of mass of a solid.
+fn solid_centre(solid: &Solid) -> [f64; 3] {
+    shardkit::mass_properties(solid.mesh()).centroid
 }
 
 fn parse_point(s: &str) -> Result<[f64; 3], String> {
@@ -260,31 +300,34 @@ fn run(cli: Cli) -> Result<bool, String> {
                 };
                 v["input"] = json!(input);
                 v["valid"] = json!(ok);
-                println!(
+                outln!(
                     "{}",
                     serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?
                 );
             } else {
-                println!("{input}: {} object(s)", reports.len());
+                outln!("{input}: {} object(s)", reports.len());
                 for (n, r, probs) in &reports {
-                    println!(
+                    outln!(
                         "  {n}: {} vertices ({} positions), {} triangles, {} component(s)",
-                        r.vertices, r.points, r.triangles, r.components
+                        r.vertices,
+                        r.points,
+                        r.triangles,
+                        r.components
                     );
-                    println!(
+                    outln!(
                         "    closed: {}, oriented: {}, volume: {:.6e}",
                         yes(r.closed),
                         yes(r.oriented),
                         r.volume
                     );
                     for p in probs {
-                        println!("    problem: {p}");
+                        outln!("    problem: {p}");
                     }
                     for w in warnings(r) {
-                        println!("    warning: {w}");
+                        outln!("    warning: {w}");
                     }
                 }
-                println!("  {}", if ok { "no problems" } else { "problems found" });
+                outln!("  {}", if ok { "no problems" } else { "problems found" });
             }
             Ok(!strict || ok)
         }
@@ -295,12 +338,18 @@ fn run(cli: Cli) -> Result<bool, String> {
             seed,
             impact,
             radius,
+            falloff,
+            normal,
             axes,
             repair: do_repair,
             output,
             json,
         } => {
             let mesh = load_repaired(&input, do_repair)?;
+            let (lo, hi) = mesh.bounds();
+            let size = (0..3)
+                .map(|k| hi[k] as f64 - lo[k] as f64)
+                .fold(0.0, f64::max);
             let point = match (impact, radius) {
                 (Some(p), Some(r)) => CutPoint::NearImpact {
                     point: p,
@@ -318,21 +367,50 @@ fn run(cli: Cli) -> Result<bool, String> {
                 y: axes.contains('y'),
                 z: axes.contains('z'),
             };
-            let opts = PlanarOptions {
-                pieces,
-                seed,
-                point,
-                normals,
-                ..PlanarOptions::default()
-            };
             let solid = Solid::new(mesh).map_err(|e| {
                 format!("{input}: {e}; fracture needs a closed mesh (try --repair)")
             })?;
+            let how = match method {
+                Method::Planar => FractureMethod::Planar(PlanarOptions {
+                    pieces,
+                    seed,
+                    point,
+                    normals,
+                    ..PlanarOptions::default()
+                }),
+                Method::Voronoi => FractureMethod::Voronoi(VoronoiOptions {
+                    sites: match impact {
+                        Some(point) => Sites::Radial {
+                            count: pieces,
+                            point,
+                            radius: radius.unwrap_or(0.5 * size),
+                            falloff,
+                        },
+                        None => Sites::Uniform { count: pieces },
+                    },
+                    seed,
+                    ..VoronoiOptions::default()
+                }),
+                Method::Glass => {
+                    let pattern = GlassPattern::radial(&PatternOptions {
+                        seed,
+                        ..PatternOptions::with_sites(pieces)
+                    })
+                    .map_err(|e| format!("--pieces: {e}"))?;
+                    let impact = impact.unwrap_or(solid_centre(&solid));
+                    FractureMethod::Glass(
+                        pattern,
+                        GlassOptions {
+                            impact,
+                            radius: radius.unwrap_or(0.5 * size),
+                            normal,
+                            ..GlassOptions::default()
+                        },
+                    )
+                }
+            };
             let start = Instant::now();
-            let frags = match method {
-                Method::Planar => fracture_planar(&solid, &opts),
-            }
-            .map_err(|e| format!("{input}: {e}"))?;
+            let frags = fracture(&solid, &how).map_err(|e| format!("{input}: {e}"))?;
             let ms = start.elapsed().as_secs_f64() * 1e3;
             if let Some(out) = &output {
                 let names: Vec<String> =
@@ -347,7 +425,7 @@ fn run(cli: Cli) -> Result<bool, String> {
             if json {
                 let v = json!({
                     "input": input,
-                    "method": "planar",
+                    "method": method.name(),
                     "pieces_asked": pieces,
                     "seed": seed,
                     "fracture_ms": ms,
@@ -357,20 +435,23 @@ fn run(cli: Cli) -> Result<bool, String> {
                         "triangles": f.mesh().triangle_count(),
                         "volume": f.mass.volume,
                         "centroid": f.mass.centroid,
+                        "id": f.id,
+                        "parent": f.parent,
+                        "depth": f.depth,
                     })).collect::<Vec<_>>(),
                 });
-                println!(
+                outln!(
                     "{}",
                     serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?
                 );
             } else {
                 let tris: usize = frags.iter().map(|f| f.mesh().triangle_count()).sum();
-                println!(
+                outln!(
                     "{input}: {} fragments ({tris} triangles) in {ms:.3} ms",
                     frags.len()
                 );
                 if let Some(o) = &output {
-                    println!("  wrote {}", o.display());
+                    outln!("  wrote {}", o.display());
                 }
             }
             Ok(true)
@@ -398,16 +479,16 @@ fn run(cli: Cli) -> Result<bool, String> {
                     "triangles_added": rep.triangles_added,
                     "result": report_json(&r),
                 });
-                println!(
+                outln!(
                     "{}",
                     serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?
                 );
             } else {
-                println!(
+                outln!(
                     "{input}: removed {} degenerate and {} duplicate triangles, closed {} holes ({} triangles), left {} open",
                     rep.degenerate_removed, rep.duplicates_removed, rep.holes_closed, rep.triangles_added, rep.holes_left
                 );
-                println!(
+                outln!(
                     "  now closed: {}, oriented: {}, volume {:.6e}; wrote {}",
                     yes(r.closed),
                     yes(r.oriented),
@@ -478,19 +559,19 @@ fn run(cli: Cli) -> Result<bool, String> {
                         v
                     }).collect::<Vec<_>>(),
                 });
-                println!(
+                outln!(
                     "{}",
                     serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?
                 );
             } else {
-                println!(
+                outln!(
                     "{input}: {} triangles cut into {} pieces in {ms:.3} ms",
                     mesh.triangle_count(),
                     pieces.len()
                 );
                 for ((n, _), r) in pieces.iter().zip(&reports) {
                     let pr = problems(r);
-                    println!(
+                    outln!(
                         "  {n}: {} triangles, volume {:.6e}, closed {}, oriented {}{}",
                         r.triangles,
                         r.volume,
@@ -503,11 +584,11 @@ fn run(cli: Cli) -> Result<bool, String> {
                         }
                     );
                 }
-                println!(
+                outln!(
                     "  volume: input {input_volume:.6e}, pieces {total:.6e} (relative error {rel:.1e})"
                 );
                 if let Some(o) = &output {
-                    println!("  wrote {}", o.display());
+                    outln!("  wrote {}", o.display());
                 }
             }
             Ok(all_ok)

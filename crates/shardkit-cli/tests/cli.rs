@@ -162,3 +162,87 @@ fn bad_input_gives_a_clear_error_and_nonzero_exit() {
     let o = shardkit(&["slice", "builtin:cube", "--plane", "0,0,0,0,0,0"]);
     assert_eq!(o.status.code(), Some(1));
 }
+
+#[test]
+fn voronoi_and_glass_fracture_write_closed_fragments() {
+    for (method, input, extra) in [
+        ("voronoi", "builtin:bunny", vec![]),
+        (
+            "voronoi",
+            "builtin:sphere",
+            vec!["--impact", "0.4,0,0", "--radius", "0.3"],
+        ),
+        (
+            "glass",
+            "builtin:cube",
+            vec!["--impact", "0.1,-0.2,0.5", "--normal", "0,0,1"],
+        ),
+    ] {
+        let out = out_dir("fracture-methods").join(format!("{method}-{}.obj", extra.len()));
+        let mut args = vec![
+            "fracture",
+            input,
+            "--method",
+            method,
+            "--pieces",
+            "20",
+            "-o",
+            out.to_str().unwrap(),
+            "--json",
+        ];
+        args.extend(extra.iter().copied());
+        let o = shardkit(&args);
+        assert!(
+            o.status.success(),
+            "{method}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert_eq!(v["method"], method);
+        let frags = v["fragments"].as_array().unwrap();
+        assert!(frags.len() >= 10, "{method}: {} fragments", frags.len());
+        let total: f64 = frags.iter().map(|f| f["volume"].as_f64().unwrap()).sum();
+        assert!(total > 0.0);
+        assert!(frags.iter().all(|f| f["depth"] == 1));
+        let check = shardkit(&["validate", out.to_str().unwrap(), "--strict"]);
+        assert!(
+            check.status.success(),
+            "{method}: {}",
+            String::from_utf8_lossy(&check.stdout)
+        );
+    }
+    let bad = shardkit(&[
+        "fracture",
+        "builtin:cube",
+        "--method",
+        "voronoi",
+        "--pieces",
+        "0",
+    ]);
+    assert_eq!(bad.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("site count"));
+}
+
+/// Used to break: `shardkit fracture ... --json | head -1` panicked on the closed pipe.
+#[test]
+fn issue_closed_stdout_does_not_panic() {
+    use std::io::Read;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_shardkit"))
+        .args(["fracture", "builtin:bunny", "--pieces", "30", "--json"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Read nothing and close the pipe at once.
+    drop(child.stdout.take());
+    let status = child.wait().unwrap();
+    let mut err = String::new();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut err)
+        .unwrap();
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(status.success(), "{status:?}: {err}");
+}

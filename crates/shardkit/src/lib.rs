@@ -34,6 +34,11 @@
 #![warn(missing_docs)]
 
 mod cdt;
+#[cfg(feature = "hulls")]
+mod convex_hull;
+mod fracture;
+mod fragment;
+mod glass_fracture;
 mod invariants;
 mod islands;
 mod mass_properties;
@@ -41,15 +46,27 @@ mod mesh;
 mod planar_fracture;
 mod plane;
 mod plane_split;
+mod point_in_mesh;
 mod predicates;
 mod repair;
 mod self_intersections;
 mod solid;
 mod voronoi_cells;
+mod voronoi_fracture;
 
 pub mod builtin;
 
 pub use cdt::{delaunay, triangulate_constrained, CdtError};
+#[cfg(feature = "hulls")]
+pub use convex_hull::{
+    convex_decomposition, convex_hull, convex_hull_of_points, ConvexHull, DecompositionOptions,
+    HullError,
+};
+pub use fracture::{fracture, Method};
+pub use fragment::{BreakPolicy, FractureError, Fragment, ROOT_ID};
+pub use glass_fracture::{
+    fracture_glass, glass_sites, pane_normal, GlassOptions, GlassPattern, PatternOptions,
+};
 pub use invariants::{
     check_closed, check_degenerate, check_self_intersections, check_volume, inspect, is_degenerate,
     InvariantError, MeshReport,
@@ -57,13 +74,13 @@ pub use invariants::{
 pub use islands::{split_islands, triangle_components};
 pub use mass_properties::{mass_properties, volume, MassProperties};
 pub use mesh::{Mesh, MeshBuffers, MeshError, INSIDE_MATERIAL};
-pub use planar_fracture::{
-    fracture_planar, CutPoint, FractureError, Fragment, Normals, PlanarOptions,
-};
+pub use planar_fracture::{fracture_planar, CutPoint, Normals, PlanarOptions};
 pub use plane::{Plane, PlaneError};
 pub use plane_split::{plane_split, CapOptions, CutError, CutOptions, Split};
+pub use point_in_mesh::PointInMesh;
 pub use predicates::Sign;
 pub use repair::{repair, RepairError, RepairOptions, RepairReport};
 pub use self_intersections::self_intersections;
 pub use solid::Solid;
 pub use voronoi_cells::{voronoi_cells, VoronoiCell, VoronoiError};
+pub use voronoi_fracture::{fracture_voronoi, voronoi_sites, Sites, VoronoiOptions};

@@ -104,3 +104,78 @@ pub fn mass_properties(mesh: &Mesh) -> MassProperties {
         inertia: [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]],
     }
 }
+
+impl MassProperties {
+    /// The principal moments of inertia, in increasing order, and their unit axes
+    /// (`axes[k]` goes with `moments[k]`), by cyclic Jacobi rotations of the tensor.
+    pub fn principal_axes(&self) -> ([f64; 3], [[f64; 3]; 3]) {
+        let mut a = self.inertia;
+        let mut v = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        for _sweep in 0..32 {
+            let off = a[0][1].abs() + a[0][2].abs() + a[1][2].abs();
+            let scale = a[0][0].abs() + a[1][1].abs() + a[2][2].abs();
+            if off <= 1e-15 * scale || off == 0.0 {
+                break;
+            }
+            for (p, q) in [(0, 1), (0, 2), (1, 2)] {
+                if a[p][q] == 0.0 {
+                    continue;
+                }
+                // The rotation that zeroes a[p][q] (Golub and Van Loan, 8.4.2).
+                let theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
+                let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
+                let t = if theta == 0.0 { 1.0 } else { t };
+                let c = 1.0 / (t * t + 1.0).sqrt();
+                let s = t * c;
+                for k in 0..3 {
+                    let (akp, akq) = (a[k][p], a[k][q]);
+                    a[k][p] = c * akp - s * akq;
+                    a[k][q] = s * akp + c * akq;
+                }
+                for k in 0..3 {
+                    let (apk, aqk) = (a[p][k], a[q][k]);
+                    a[p][k] = c * apk - s * aqk;
+                    a[q][k] = s * apk + c * aqk;
+                }
+                for row in v.iter_mut() {
+                    let (vp, vq) = (row[p], row[q]);
+                    row[p] = c * vp - s * vq;
+                    row[q] = s * vp + c * vq;
+                }
+            }
+        }
+        let mut order = [0usize, 1, 2];
+        order.sort_by(|&i, &j| a[i][i].total_cmp(&a[j][j]));
+        let moments = order.map(|i| a[i][i]);
+        let axes = order.map(|i| [v[0][i], v[1][i], v[2][i]]);
+        (moments, axes)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn principal_axes_of_a_rotated_plate() {
+        // A 4 × 2 × 0.1 box turned about z by 30°: its thin axis stays z, its long one
+        // turns with it.
+        let (s, c) = (0.5f64, 0.75f64.sqrt());
+        let b = crate::builtin::cube(1.0)
+            .map_positions(|p| {
+                let (x, y, z) = (p[0] as f64 * 4.0, p[1] as f64 * 2.0, p[2] as f64 * 0.1);
+                [(c * x - s * y) as f32, (s * x + c * y) as f32, z as f32]
+            })
+            .unwrap();
+        let (moments, axes) = mass_properties(&b).principal_axes();
+        assert!(moments[0] < moments[1] && moments[1] < moments[2]);
+        // The largest moment is about the plate's normal, the smallest about its long side.
+        assert!(axes[2][2].abs() > 1.0 - 1e-9, "{axes:?}");
+        assert!((axes[0][0].abs() - c).abs() < 1e-6 && (axes[0][1].abs() - s).abs() < 1e-6);
+        let m = 0.8;
+        assert!(
+            (moments[2] - m * (16.0 + 4.0) / 12.0).abs() < 1e-5,
+            "{moments:?}"
+        );
+    }
+}

@@ -13,15 +13,14 @@
 //! the seed and the piece's number), so a round can run in any order, or in parallel,
 //! with the same result bit for bit.
 
+use crate::fragment::{FractureError, Fragment, Lineage, SplitMix64};
 use crate::islands::into_islands;
-use crate::mass_properties::{mass_properties, MassProperties};
 use crate::mesh::Mesh;
 use crate::plane::Plane;
 use crate::plane_split::plane_split_traced;
 use crate::plane_split::{CapOptions, CutError, CutOptions};
 use crate::solid::Solid;
 use std::collections::VecDeque;
-use std::fmt;
 
 /// Where the cutting planes pass.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -87,85 +86,6 @@ impl Default for PlanarOptions {
             max_attempts: 8,
             parallel: true,
         }
-    }
-}
-
-/// A piece of a broken mesh.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Fragment {
-    /// Its closed mesh (inside faces have the cap material), ready to break again.
-    pub solid: Solid,
-    /// Its volume, centroid and inertia (unit density).
-    pub mass: MassProperties,
-}
-
-impl Fragment {
-    /// The fragment's mesh.
-    pub fn mesh(&self) -> &Mesh {
-        self.solid.mesh()
-    }
-}
-
-/// Why a fracture could not be made.
-#[derive(Clone, Debug, PartialEq)]
-pub enum FractureError {
-    /// An option is out of range.
-    InvalidOptions(&'static str),
-    /// A cut failed in a way that another plane cannot avoid.
-    Cut(CutError),
-}
-
-impl fmt::Display for FractureError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            FractureError::InvalidOptions(what) => write!(f, "invalid fracture options: {what}"),
-            FractureError::Cut(e) => write!(f, "a cut failed: {e}"),
-        }
-    }
-}
-
-impl std::error::Error for FractureError {}
-
-/// SplitMix64: a small, fast, well-mixed generator that is the same on every platform.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct SplitMix64(u64);
-
-impl SplitMix64 {
-    pub fn new(seed: u64, stream: u64) -> SplitMix64 {
-        let mut r = SplitMix64(seed ^ stream.wrapping_mul(0xd1b5_4a32_d192_ed03));
-        r.next_u64();
-        r
-    }
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [-1, 1).
-    pub fn signed(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-    /// A uniformly random direction in the unit ball (by rejection), or on its sphere.
-    pub fn in_ball(&mut self, mask: [bool; 3], on_sphere: bool) -> [f64; 3] {
-        for _ in 0..64 {
-            let v = [0, 1, 2].map(|k| if mask[k] { self.signed() } else { 0.0 });
-            let l2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-            if l2 <= 1.0 && l2 > 1e-6 {
-                return if on_sphere {
-                    let l = l2.sqrt();
-                    v.map(|c| c / l)
-                } else {
-                    v
-                };
-            }
-        }
-        // Practically unreachable (probability < 1e-30): any allowed axis.
-        let k = mask.iter().position(|&m| m).unwrap_or(0);
-        let mut v = [0.0; 3];
-        v[k] = 1.0;
-        v
     }
 }
 
@@ -285,6 +205,15 @@ pub fn fracture_planar(
     solid: &Solid,
     options: &PlanarOptions,
 ) -> Result<Vec<Fragment>, FractureError> {
+    planar_fragments(solid, options, Lineage::ROOT)
+}
+
+/// [`fracture_planar`] for fragments of `lineage`.
+pub(crate) fn planar_fragments(
+    solid: &Solid,
+    options: &PlanarOptions,
+    lineage: Lineage,
+) -> Result<Vec<Fragment>, FractureError> {
     let mesh = solid.mesh();
     if options.pieces == 0 {
         return Err(FractureError::InvalidOptions("pieces must be at least 1"));
@@ -353,11 +282,5 @@ pub fn fracture_planar(
     let mut all: Vec<Piece> = done;
     all.extend(queue);
     all.sort_by_key(|p| p.id);
-    Ok(all
-        .into_iter()
-        .map(|p| Fragment {
-            mass: mass_properties(&p.mesh),
-            solid: Solid::trusted(p.mesh),
-        })
-        .collect())
+    Ok(lineage.fragments(all.into_iter().map(|p| p.mesh).collect()))
 }

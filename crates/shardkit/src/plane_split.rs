@@ -212,9 +212,19 @@ fn point_cut(mesh: &Mesh, plane: &Plane, va: u32, vb: u32) -> CutPoint {
 /// existing point before that point is taken to lie on the plane.
 const SNAP_ULPS: f32 = 4.0;
 
+/// How close, in ulps, a corner must be to two cut vertices that meet around it to be
+/// taken to lie on the plane.
+const CORNER_ULPS: f32 = 64.0;
+
 /// Whether `x` is within [`SNAP_ULPS`] ulps of `p` in every coordinate.
 #[inline]
 fn near(x: [f32; 3], p: [f32; 3]) -> bool {
+    near_within(x, p, SNAP_ULPS)
+}
+
+/// Whether `x` is within `ulps` ulps of `p` in every coordinate.
+#[inline]
+fn near_within(x: [f32; 3], p: [f32; 3], ulps: f32) -> bool {
     let m = p
         .iter()
         .chain(&x)
@@ -222,7 +232,7 @@ fn near(x: [f32; 3], p: [f32; 3]) -> bool {
         .max(f32::MIN_POSITIVE);
     // The ulp at m: 2^exponent(m) · 2^-23.
     let ulp = f32::from_bits(m.to_bits() & 0x7f80_0000) * f32::EPSILON;
-    (0..3).all(|k| (x[k] - p[k]).abs() <= SNAP_ULPS * ulp)
+    (0..3).all(|k| (x[k] - p[k]).abs() <= ulps * ulp)
 }
 
 /// Moves points onto the plane where a cut vertex would come within [`SNAP_ULPS`] of them
@@ -274,12 +284,15 @@ fn snap(mesh: &Mesh, vs: &mut [i8], plane: &Plane, mut crossing: Vec<u32>) -> (V
                     *cut = Some(cp.position);
                 }
             }
-            // Two cut vertices of one triangle that (nearly) meet: the corner they
-            // surround is on the plane.
+            // Two cut vertices of one triangle that (nearly) meet near the corner they
+            // surround: that corner is on the plane. (Cut vertices that meet far from it
+            // are the ends of a needle whose other two corners nearly meet; its corner
+            // stays where it is.)
             for k in 0..3 {
                 let prev = (k + 2) % 3;
                 if let (Some(x), Some(y)) = (cuts[k], cuts[prev]) {
-                    if near(x, y) {
+                    let corner = mesh.positions[tri[k] as usize];
+                    if near(x, y) && near_within(x, corner, CORNER_ULPS) {
                         moved.insert(p[k], ());
                         changed = true;
                     }
@@ -299,6 +312,76 @@ fn snap(mesh: &Mesh, vs: &mut [i8], plane: &Plane, mut crossing: Vec<u32>) -> (V
         }
     }
     (crossing, !moved.is_empty())
+}
+
+/// Needles: a straddling triangle whose two cut vertices (or whose cut vertex and
+/// on-plane corner) come within [`SNAP_ULPS`] of each other without a corner being snapped
+/// (its other corners nearly meet, far from the plane). Such points would coincide in the
+/// cap's plane, so they are merged into one point (the lower id, at its position); the
+/// parts of the triangle between them then have no area and are dropped, and the surface
+/// stays closed, since the merged points were joined by an edge of that triangle only.
+/// Returns whether any points merged.
+fn merge_needles(
+    mesh: &Mesh,
+    vs: &[i8],
+    crossing: &[u32],
+    tri_cuts: &[[u32; 3]],
+    base: u32,
+    cuts: &mut CutVertices,
+    cut_point_pos: &[[f32; 3]],
+) -> bool {
+    let mut parent: FastMap<u32, u32> = FastMap::default();
+    fn find(parent: &FastMap<u32, u32>, mut p: u32) -> u32 {
+        while let Some(&q) = parent.get(&p) {
+            p = q;
+        }
+        p
+    }
+    let cut_pos = |v: u32| cuts.position[(v - base) as usize];
+    let cut_point = |v: u32| cuts.point[(v - base) as usize];
+    for (&t, &tc) in crossing.iter().zip(tri_cuts) {
+        let tri = mesh.triangles[t as usize];
+        let s = tri.map(|v| vs[v as usize]);
+        let pair = if let Some(o) = (0..3).find(|&k| s[k] == 0) {
+            let x = tc[(o + 1) % 3];
+            near(cut_pos(x), mesh.positions[tri[o] as usize])
+                .then(|| (cut_point(x), mesh.points[tri[o] as usize]))
+        } else {
+            let l = (0..3)
+                .find(|&k| s[k] != s[(k + 1) % 3] && s[k] != s[(k + 2) % 3])
+                .unwrap_or(0);
+            let (x, y) = (tc[l], tc[(l + 2) % 3]);
+            near(cut_pos(x), cut_pos(y)).then(|| (cut_point(x), cut_point(y)))
+        };
+        if let Some((a, b)) = pair {
+            let (ra, rb) = (find(&parent, a), find(&parent, b));
+            if ra != rb {
+                parent.insert(ra.max(rb), ra.min(rb));
+            }
+        }
+    }
+    if parent.is_empty() {
+        return false;
+    }
+    // Positions of representatives that are input points: any vertex of theirs.
+    let mut input_pos: FastMap<u32, [f32; 3]> = FastMap::default();
+    for &t in crossing {
+        for v in mesh.triangles[t as usize] {
+            input_pos.insert(mesh.points[v as usize], mesh.positions[v as usize]);
+        }
+    }
+    for k in 0..cuts.point.len() {
+        let r = find(&parent, cuts.point[k]);
+        if r != cuts.point[k] {
+            cuts.point[k] = r;
+            cuts.position[k] = if r < mesh.point_count {
+                input_pos[&r]
+            } else {
+                cut_point_pos[(r - mesh.point_count) as usize]
+            };
+        }
+    }
+    true
 }
 
 /// The new vertices made on cut edges, shared by both pieces.
@@ -413,6 +496,11 @@ impl SideBuilder {
                 self.cut_base + (v - base)
             }
         });
+        // A part whose corners merged (see `merge_needles`) has no area: it goes.
+        let p = t.map(|v| self.parts.points[v as usize]);
+        if p[0] == p[1] || p[1] == p[2] || p[2] == p[0] {
+            return;
+        }
         self.parts.triangles.push(t);
         self.parts.materials.push(material);
     }
@@ -665,6 +753,15 @@ pub(crate) fn plane_split_traced(
     for (gp, cp) in point_edges.values() {
         cut_point_pos[(gp - mesh.point_count) as usize] = cp.position;
     }
+    let merged = merge_needles(
+        mesh,
+        &vs,
+        &crossing,
+        &tri_cuts,
+        base,
+        &mut cuts,
+        &cut_point_pos,
+    );
 
     let points = next_point as usize;
     below.add_vertices(mesh, &cuts, points, crossing.len());
@@ -699,8 +796,10 @@ pub(crate) fn plane_split_traced(
                 above.split(tq, base, mat);
                 [po, px]
             };
-            above.segments.push(seg);
-            below.segments.push(seg);
+            if seg[0] != seg[1] {
+                above.segments.push(seg);
+                below.segments.push(seg);
+            }
         } else {
             // One lone vertex on one side, two on the other.
             let l = (0..3)
@@ -738,8 +837,10 @@ pub(crate) fn plane_split_traced(
                 above.split(quad[1], base, mat);
                 [py, px]
             };
-            above.segments.push(seg);
-            below.segments.push(seg);
+            if seg[0] != seg[1] {
+                above.segments.push(seg);
+                below.segments.push(seg);
+            }
         }
     }
 
@@ -779,8 +880,9 @@ pub(crate) fn plane_split_traced(
     let finish = |b: SideBuilder| {
         if b.parts.triangles.is_empty() {
             None
-        } else if on_plane {
-            // Vertices on the plane went to both sides; drop those a side does not use.
+        } else if on_plane || merged {
+            // Vertices on the plane went to both sides, and merged needles leave cut
+            // vertices unused; drop those a side does not use.
             Some(b.parts.finish_compact())
         } else {
             Some(b.parts.finish())

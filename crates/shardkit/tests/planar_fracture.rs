@@ -5,9 +5,9 @@
 
 mod common;
 
-use common::{check_pieces, inside_samples, shared_mesh, winding_number, Rng, SHARED_CLOSED};
+use common::{check_fragments, shared_mesh, SHARED_CLOSED};
 use shardkit::{
-    builtin, fracture_planar, CutPoint, FractureError, Mesh, Normals, PlanarOptions, Plane, Solid,
+    builtin, fracture_planar, CutPoint, FractureError, Mesh, Normals, PlanarOptions, Solid,
 };
 
 fn check_fracture(mesh: &Mesh, opts: &PlanarOptions, what: &str, samples: usize) {
@@ -19,26 +19,7 @@ fn check_fracture(mesh: &Mesh, opts: &PlanarOptions, what: &str, samples: usize)
         frags.len(),
         opts.pieces
     );
-    let meshes: Vec<Mesh> = frags.iter().map(|f| f.mesh().clone()).collect();
-    let any_plane = Plane::new([0.0; 3], [0.0, 0.0, 1.0]).unwrap();
-    check_pieces(mesh, &meshes, what, &any_plane);
-    for f in &frags {
-        assert!((f.mass.volume - shardkit::volume(f.mesh())).abs() < 1e-12);
-    }
-    let mut rng = Rng(opts.seed ^ 0xabc);
-    for p in inside_samples(mesh, samples, &mut rng) {
-        let inside: Vec<usize> = meshes
-            .iter()
-            .enumerate()
-            .filter(|(_, m)| winding_number(m, p) > 0.5)
-            .map(|(i, _)| i)
-            .collect();
-        assert_eq!(
-            inside.len(),
-            1,
-            "{what}: sample {p:?} inside fragments {inside:?}"
-        );
-    }
+    check_fragments(mesh, &frags, what, samples, opts.seed);
 }
 
 #[test]

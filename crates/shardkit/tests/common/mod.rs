@@ -292,3 +292,35 @@ pub fn all_vertices_used(m: &Mesh) -> bool {
     }
     referenced.iter().all(|&r| r)
 }
+
+/// Checks the fragments of `mesh`: each closed, oriented, non-degenerate and without
+/// cracks, volumes adding up, mass properties matching, and every one of `samples` random
+/// points inside the input inside exactly one fragment, by winding number.
+pub fn check_fragments(
+    mesh: &Mesh,
+    frags: &[shardkit::Fragment],
+    what: &str,
+    samples: usize,
+    seed: u64,
+) {
+    let meshes: Vec<Mesh> = frags.iter().map(|f| f.mesh().clone()).collect();
+    let any_plane = Plane::new([0.0; 3], [0.0, 0.0, 1.0]).unwrap();
+    check_pieces(mesh, &meshes, what, &any_plane);
+    for f in frags {
+        assert!((f.mass.volume - volume(f.mesh())).abs() < 1e-12);
+    }
+    let mut rng = Rng(seed ^ 0xabc);
+    for p in inside_samples(mesh, samples, &mut rng) {
+        let inside: Vec<usize> = meshes
+            .iter()
+            .enumerate()
+            .filter(|(_, m)| winding_number(m, p) > 0.5)
+            .map(|(i, _)| i)
+            .collect();
+        assert_eq!(
+            inside.len(),
+            1,
+            "{what}: sample {p:?} inside fragments {inside:?}"
+        );
+    }
+}
