@@ -199,6 +199,35 @@ fn mesh_bytes(m: &Mesh) -> u64 {
 }
 
 /// One case, in this (child) process: prints one JSON line.
+/// The global allocator, counting the bytes in use and their peak, so that a fracture's
+/// heap (its output and its working memory) is measured exactly rather than read from
+/// the process's resident size, whose high-water mark the mesh's loading sets.
+struct Counting;
+
+static HEAP_NOW: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+static HEAP_PEAK: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
+unsafe impl std::alloc::GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
+        use std::sync::atomic::Ordering::Relaxed;
+        // SAFETY: forwarded unchanged to the system allocator.
+        let p = unsafe { std::alloc::System.alloc(layout) };
+        if !p.is_null() {
+            let now = HEAP_NOW.fetch_add(layout.size(), Relaxed) + layout.size();
+            HEAP_PEAK.fetch_max(now, Relaxed);
+        }
+        p
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
+        // SAFETY: forwarded unchanged to the system allocator.
+        unsafe { std::alloc::System.dealloc(ptr, layout) };
+        HEAP_NOW.fetch_sub(layout.size(), std::sync::atomic::Ordering::Relaxed);
+    }
+}
+
+#[global_allocator]
+static ALLOC: Counting = Counting;
+
 fn run_case(mesh_path: &Path, pieces: usize, method: &str, repeat: usize) -> Result<(), String> {
     // Checked once, as at asset load; the frame that breaks it only fractures.
     let solid =
@@ -225,10 +254,15 @@ fn run_case(mesh_path: &Path, pieces: usize, method: &str, repeat: usize) -> Res
         }
     };
     let before = status_kib("VmRSS:");
+    use std::sync::atomic::Ordering::Relaxed;
+    let heap_before = HEAP_NOW.load(Relaxed);
+    HEAP_PEAK.store(heap_before, Relaxed);
     let t = Instant::now();
     let frags = fracture().map_err(|e| e.to_string())?;
     let first = t.elapsed().as_secs_f64() * 1e3;
     let peak = status_kib("VmHWM:");
+    let heap_peak = HEAP_PEAK.load(Relaxed) - heap_before;
+    let heap_output = HEAP_NOW.load(Relaxed).saturating_sub(heap_before);
     let out_bytes: u64 = frags.iter().map(|f| mesh_bytes(f.mesh())).sum();
     let mut times = vec![first];
     for _ in 1..repeat {
@@ -238,7 +272,8 @@ fn run_case(mesh_path: &Path, pieces: usize, method: &str, repeat: usize) -> Res
         std::hint::black_box(f);
     }
     times.sort_by(f64::total_cmp);
-    let working_kib = peak.saturating_sub(before).saturating_sub(out_bytes / 1024);
+    // Working memory: the heap's peak during the fracture beyond what its output holds.
+    let working_kib = (heap_peak.saturating_sub(heap_output) / 1024) as u64;
     let mut line = json!({
         "peer": "shardkit",
         "method": method,
@@ -253,6 +288,8 @@ fn run_case(mesh_path: &Path, pieces: usize, method: &str, repeat: usize) -> Res
         "max_rss_kb": peak,
         "rss_before_kb": before,
         "output_kib": out_bytes / 1024,
+        "heap_output_kib": heap_output / 1024,
+        "heap_peak_kib": heap_peak / 1024,
         "working_kib": working_kib,
     });
     if method == "voronoi" {
@@ -573,7 +610,10 @@ fn main() -> ExitCode {
         let _ = writeln!(
             md,
             "Median time (ms) over the repeats; ratio = peer time / shardkit time, same run. \
-             A peer case is limited to {} s (loading and all its repeats together).\n",
+             A peer case is limited to {} s (loading and all its repeats together). \
+             Working / output: the heap's peak during the fracture beyond the heap its \
+             fragments hold, over the latter (counted by the runner's allocator); peak RSS \
+             is the whole process's, mesh loading included.\n",
             args.peer_timeout_s
         );
         if voronoi {
@@ -591,7 +631,7 @@ fn main() -> ExitCode {
         rows.sort_by_key(|((_, size, p), _)| (rank(size), *p));
         for (key, v) in rows {
             let (_, size, p) = key;
-            let work = match (v["working_kib"].as_f64(), v["output_kib"].as_f64()) {
+            let work = match (v["working_kib"].as_f64(), v["heap_output_kib"].as_f64()) {
                 (Some(w), Some(o)) if o > 0.0 => format!("{:.2}", w / o),
                 _ => "—".into(),
             };

@@ -20,6 +20,7 @@ use crate::mass_properties::mass_properties;
 use crate::mesh::Mesh;
 use crate::plane::{cross, dot, norm, scale};
 use crate::plane_split::CapOptions;
+use crate::point_in_mesh::PointInMesh;
 use crate::solid::Solid;
 use crate::voronoi_fracture::voronoi_pieces;
 
@@ -258,6 +259,13 @@ pub(crate) fn glass_fragments(
     lineage: Lineage,
 ) -> Result<Vec<Fragment>, FractureError> {
     let sites = glass_sites(solid.mesh(), pattern, options)?;
-    let meshes = voronoi_pieces(solid.mesh(), &sites, options.caps, options.parallel)?;
+    let inside = PointInMesh::new(solid.mesh());
+    let meshes = voronoi_pieces(
+        solid.mesh(),
+        &sites,
+        &inside,
+        options.caps,
+        options.parallel,
+    )?;
     Ok(lineage.fragments(meshes))
 }

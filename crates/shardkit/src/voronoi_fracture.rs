@@ -12,7 +12,7 @@
 //! face. Instead each cell first gets a box that holds its fragment: the boxes of the mesh
 //! triangles that can reach the cell (a triangle whose corners share their nearest site
 //! lies in that cell, since cells are convex; others go to every site close enough to
-//! their corners to matter, see `reach_boxes`) and of its corners inside the mesh's box.
+//! their corners to matter, see `reach_boxes`) and of its corners inside the mesh.
 //! The cells are then split into a kd-tree of groups: a node sorts its cells along the
 //! axis where their boxes' centres spread most, halves them, and gives each half the part
 //! of its piece inside the half's box, widened by a margin of `1e-3` of the mesh's size
@@ -119,6 +119,16 @@ pub fn voronoi_sites(
     sites: &Sites,
     seed: u64,
 ) -> Result<Vec<[f64; 3]>, FractureError> {
+    draw_sites(mesh, sites, seed, &PointInMesh::new(mesh))
+}
+
+/// [`voronoi_sites`] with the mesh's point-in-mesh test built already.
+fn draw_sites(
+    mesh: &Mesh,
+    sites: &Sites,
+    seed: u64,
+    inside: &PointInMesh,
+) -> Result<Vec<[f64; 3]>, FractureError> {
     match sites {
         Sites::Given(given) => {
             if given.iter().flatten().any(|c| !c.is_finite()) {
@@ -133,9 +143,8 @@ pub fn voronoi_sites(
                 ));
             }
             let (lo, hi) = mesh.bounds();
-            let inside = PointInMesh::new(mesh);
             let mut rng = SplitMix64::new(seed, 0x5173);
-            Ok(draw(*count, &inside, || {
+            Ok(draw(*count, inside, || {
                 [0, 1, 2].map(|k| lo[k] as f64 + (hi[k] as f64 - lo[k] as f64) * rng.unit())
             }))
         }
@@ -160,10 +169,9 @@ pub fn voronoi_sites(
                     "the radius must be positive and the falloff non-negative",
                 ));
             }
-            let inside = PointInMesh::new(mesh);
             let mut rng = SplitMix64::new(seed, 0x7ad1);
             let e = (1.0 + falloff) / 3.0;
-            Ok(draw(*count, &inside, || {
+            Ok(draw(*count, inside, || {
                 let d = rng.in_ball([true; 3], true);
                 let r = radius * rng.unit().powf(e);
                 [0, 1, 2].map(|k| point[k] + d[k] * r)
@@ -209,13 +217,20 @@ pub(crate) fn voronoi_fragments(
     options: &VoronoiOptions,
     lineage: Lineage,
 ) -> Result<Vec<Fragment>, FractureError> {
-    let sites = voronoi_sites(solid.mesh(), &options.sites, options.seed)?;
+    let inside = PointInMesh::new(solid.mesh());
+    let sites = draw_sites(solid.mesh(), &options.sites, options.seed, &inside)?;
     if sites.is_empty() {
         return Err(FractureError::InvalidOptions(
             "no site fell inside the mesh",
         ));
     }
-    let meshes = voronoi_pieces(solid.mesh(), &sites, options.caps, options.parallel)?;
+    let meshes = voronoi_pieces(
+        solid.mesh(),
+        &sites,
+        &inside,
+        options.caps,
+        options.parallel,
+    )?;
     Ok(lineage.fragments(meshes))
 }
 
@@ -247,6 +262,7 @@ type Failure = (FractureError, Option<(usize, usize)>);
 pub(crate) fn voronoi_pieces(
     mesh: &Mesh,
     sites: &[[f64; 3]],
+    inside: &PointInMesh,
     caps: CapOptions,
     parallel: bool,
 ) -> Result<Vec<Mesh>, FractureError> {
@@ -269,7 +285,7 @@ pub(crate) fn voronoi_pieces(
     let hi = hi.map(|c| c + pad);
     let raw = voronoi_cells(sites, (lo, hi)).map_err(FractureError::Voronoi)?;
 
-    let reach = reach_boxes(mesh, sites, &raw, (lo, hi));
+    let reach = reach_boxes(mesh, sites, &raw, (lo, hi), inside);
     let mut planes: FastMap<(usize, usize), Plane> = FastMap::default();
     let mut cells = Vec::with_capacity(raw.len());
     for cell in &raw {
@@ -473,8 +489,8 @@ impl<'a> SiteGrid<'a> {
 }
 
 /// For each site, a box holding its fragment (`None` when nothing of the mesh can reach
-/// its cell): the boxes of the mesh triangles that may meet the cell and its corners
-/// within the mesh's box.
+/// its cell): the boxes of the mesh triangles that may meet the cell and of its corners
+/// inside the mesh.
 ///
 /// A triangle whose three corners share their nearest site lies in that site's cell (cells
 /// are convex). Otherwise, a point `x` of the triangle in the cell of site `d` has
@@ -486,6 +502,7 @@ fn reach_boxes(
     sites: &[[f64; 3]],
     cells: &[crate::voronoi_cells::VoronoiCell],
     bounds: ([f64; 3], [f64; 3]),
+    inside: &PointInMesh,
 ) -> Vec<Option<([f64; 3], [f64; 3])>> {
     let grid = SiteGrid::new(sites, bounds);
     let mut reach: Vec<Option<([f64; 3], [f64; 3])>> = vec![None; sites.len()];
@@ -534,7 +551,10 @@ fn reach_boxes(
     let (mlo, mhi) = mesh.bounds();
     for cell in cells {
         for v in &cell.vertices {
-            if (0..3).all(|k| v[k] >= mlo[k] as f64 && v[k] <= mhi[k] as f64) {
+            // Corners outside the mesh are no fragment's; an undecided one counts.
+            if (0..3).all(|k| v[k] >= mlo[k] as f64 && v[k] <= mhi[k] as f64)
+                && inside.contains(*v) != Some(false)
+            {
                 grow(&mut reach[cell.site], *v, *v);
             }
         }
