@@ -263,7 +263,7 @@ pub(crate) fn glass_fragments(
     let meshes = voronoi_pieces(
         solid.mesh(),
         &sites,
-        &inside,
+        inside,
         options.caps,
         options.parallel,
     )?;

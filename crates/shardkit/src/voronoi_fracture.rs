@@ -46,6 +46,7 @@ use crate::point_in_mesh::PointInMesh;
 use crate::predicates::Sign;
 use crate::solid::Solid;
 use crate::voronoi_cells::voronoi_cells;
+use std::borrow::Cow;
 
 /// Where the Voronoi sites are.
 #[derive(Clone, Debug, PartialEq)]
@@ -227,7 +228,7 @@ pub(crate) fn voronoi_fragments(
     let meshes = voronoi_pieces(
         solid.mesh(),
         &sites,
-        &inside,
+        inside,
         options.caps,
         options.parallel,
     )?;
@@ -262,7 +263,7 @@ type Failure = (FractureError, Option<(usize, usize)>);
 pub(crate) fn voronoi_pieces(
     mesh: &Mesh,
     sites: &[[f64; 3]],
-    inside: &PointInMesh,
+    inside: PointInMesh,
     caps: CapOptions,
     parallel: bool,
 ) -> Result<Vec<Mesh>, FractureError> {
@@ -285,7 +286,9 @@ pub(crate) fn voronoi_pieces(
     let hi = hi.map(|c| c + pad);
     let raw = voronoi_cells(sites, (lo, hi)).map_err(FractureError::Voronoi)?;
 
-    let reach = reach_boxes(mesh, sites, &raw, (lo, hi), inside);
+    let reach = reach_boxes(mesh, sites, &raw, (lo, hi), &inside);
+    // Its memory is not needed while clipping.
+    drop(inside);
     let mut planes: FastMap<(usize, usize), Plane> = FastMap::default();
     let mut cells = Vec::with_capacity(raw.len());
     for cell in &raw {
@@ -341,7 +344,7 @@ pub(crate) fn voronoi_pieces(
     let mut nudged: FastMap<(usize, usize), usize> = FastMap::default();
     loop {
         let mut order: Vec<usize> = (0..cells.len()).collect();
-        match solve(mesh.clone(), &mut order, &ctx) {
+        match solve(Cow::Borrowed(mesh), &mut order, &ctx) {
             Ok(mut pieces) => {
                 pieces.sort_by_key(|p| p.0);
                 return Ok(pieces.into_iter().flat_map(|p| p.1).collect());
@@ -564,7 +567,7 @@ fn reach_boxes(
 
 /// The pieces of `piece` in the cells `order` (indices into `ctx.cells`), by cell.
 fn solve(
-    piece: Mesh,
+    piece: Cow<'_, Mesh>,
     order: &mut [usize],
     ctx: &Context,
 ) -> Result<Vec<(usize, Vec<Mesh>)>, Failure> {
@@ -596,9 +599,17 @@ fn solve(
     let (left, right) = order.split_at_mut(order.len() / 2);
     let below = trim(&piece, left, ctx)?;
     let above = trim(&piece, right, ctx)?;
-    drop(piece);
-    let run = |p: Option<Mesh>, o: &mut [usize]| match p {
-        Some(p) => solve(p, o, ctx),
+    // A child that keeps its parent's whole piece borrows it; otherwise the parent's
+    // piece goes before the children run.
+    let keep =
+        below.as_ref().is_some_and(|p| p.is_none()) || above.as_ref().is_some_and(|p| p.is_none());
+    let parent = if keep { Some(piece) } else { None };
+    let run = |p: Option<Option<Mesh>>, o: &mut [usize]| match p {
+        Some(Some(p)) => solve(Cow::Owned(p), o, ctx),
+        Some(None) => match &parent {
+            Some(whole) => solve(Cow::Borrowed(whole), o, ctx),
+            None => Ok(Vec::new()),
+        },
         None => Ok(Vec::new()),
     };
     #[cfg(feature = "parallel")]
@@ -615,8 +626,9 @@ fn solve(
 
 /// The part of `piece` in the box of the cells `group` (widened by the margin): cut by
 /// the box's sides that lie well inside the piece's own box (by more than a tenth of its
-/// extent), so that each cut removes enough to pay for itself.
-fn trim(piece: &Mesh, group: &[usize], ctx: &Context) -> Result<Option<Mesh>, Failure> {
+/// extent), so that each cut removes enough to pay for itself. `None` when nothing is
+/// left, `Some(None)` when nothing was cut.
+fn trim(piece: &Mesh, group: &[usize], ctx: &Context) -> Result<Option<Option<Mesh>>, Failure> {
     let mut lo = [f64::INFINITY; 3];
     let mut hi = [f64::NEG_INFINITY; 3];
     for &c in group {
@@ -647,7 +659,7 @@ fn trim(piece: &Mesh, group: &[usize], ctx: &Context) -> Result<Option<Mesh>, Fa
             }
         }
     }
-    Ok(Some(current.unwrap_or_else(|| piece.clone())))
+    Ok(Some(current))
 }
 
 /// The part of `piece` below (`keep_below`) the axis plane just beyond `at`, or above the
@@ -684,7 +696,7 @@ fn slab(
 }
 
 /// `piece` clipped by the faces of `cell`, split into islands.
-fn clip_cell(piece: Mesh, cell: &Cell, ctx: &Context) -> Result<Vec<Mesh>, Failure> {
+fn clip_cell(piece: Cow<'_, Mesh>, cell: &Cell, ctx: &Context) -> Result<Vec<Mesh>, Failure> {
     let mut piece = piece;
     for &pair in &cell.faces {
         let plane = &ctx.planes[&pair];
@@ -698,11 +710,11 @@ fn clip_cell(piece: Mesh, cell: &Cell, ctx: &Context) -> Result<Vec<Mesh>, Failu
         let split = plane_split(&piece, plane, &ctx.cut)
             .map_err(|e| (FractureError::Cut(e), Some(pair)))?;
         match if keep_below { split.below } else { split.above } {
-            Some(p) => piece = p,
+            Some(p) => piece = Cow::Owned(p),
             None => return Ok(Vec::new()),
         }
     }
-    Ok(into_islands(piece))
+    Ok(into_islands(piece.into_owned()))
 }
 
 /// The part of `piece` on one side of `plane`.
