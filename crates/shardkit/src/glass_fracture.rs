@@ -260,12 +260,6 @@ pub(crate) fn glass_fragments(
 ) -> Result<Vec<Fragment>, FractureError> {
     let sites = glass_sites(solid.mesh(), pattern, options)?;
     let inside = PointInMesh::new(solid.mesh());
-    let meshes = voronoi_pieces(
-        solid.mesh(),
-        &sites,
-        inside,
-        options.caps,
-        options.parallel,
-    )?;
+    let meshes = voronoi_pieces(solid.mesh(), &sites, inside, options.caps, options.parallel)?;
     Ok(lineage.fragments(meshes))
 }

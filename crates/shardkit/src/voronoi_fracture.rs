@@ -225,13 +225,7 @@ pub(crate) fn voronoi_fragments(
             "no site fell inside the mesh",
         ));
     }
-    let meshes = voronoi_pieces(
-        solid.mesh(),
-        &sites,
-        inside,
-        options.caps,
-        options.parallel,
-    )?;
+    let meshes = voronoi_pieces(solid.mesh(), &sites, inside, options.caps, options.parallel)?;
     Ok(lineage.fragments(meshes))
 }
 
