@@ -1,0 +1,1 @@
+//! Destructible objects in a Rapier world.
