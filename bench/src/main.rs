@@ -25,8 +25,8 @@
 
 use serde_json::{json, Value};
 use shardkit::{
-    fracture_planar, fracture_voronoi, voronoi_sites, FractureError, Fragment, Mesh, MeshBuffers,
-    PlanarOptions, Sites, Solid, VoronoiOptions,
+    fracture_planar, fracture_voronoi, voronoi_sites, FractureError, Fragment, Mesh, PlanarOptions,
+    Sites, Solid, VoronoiOptions,
 };
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -154,25 +154,7 @@ fn parse_args() -> Result<Args, String> {
     Ok(a)
 }
 
-fn load(path: &Path) -> Result<Mesh, String> {
-    let (models, _) = tobj::load_obj(
-        path,
-        &tobj::LoadOptions {
-            single_index: true,
-            triangulate: true,
-            ..Default::default()
-        },
-    )
-    .map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut b = MeshBuffers::default();
-    for m in &models {
-        let base = b.positions.len() as u32;
-        b.positions
-            .extend(m.mesh.positions.chunks_exact(3).map(|c| [c[0], c[1], c[2]]));
-        b.indices.extend(m.mesh.indices.iter().map(|i| i + base));
-    }
-    Mesh::from_buffers(b).map_err(|e| format!("{}: {e}", path.display()))
-}
+use shardkit_bench::load_obj as load;
 
 /// A value from /proc/self/status in KiB (Linux), or 0 elsewhere.
 fn status_kib(key: &str) -> u64 {

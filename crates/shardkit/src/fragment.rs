@@ -28,6 +28,20 @@ pub struct Fragment {
 pub const ROOT_ID: u64 = 0;
 
 impl Fragment {
+    /// An unbroken object as a fragment of depth 0 with id [`ROOT_ID`], so that
+    /// [`Fragment::fracture`] breaks it into fragments of depth 1, as [`crate::fracture`]
+    /// does.
+    pub fn whole(solid: Solid) -> Fragment {
+        let mass = mass_properties(solid.mesh());
+        Fragment {
+            solid,
+            mass,
+            id: ROOT_ID,
+            parent: ROOT_ID,
+            depth: 0,
+        }
+    }
+
     /// The fragment's mesh.
     pub fn mesh(&self) -> &Mesh {
         self.solid.mesh()

@@ -36,6 +36,7 @@
 mod cdt;
 #[cfg(feature = "hulls")]
 mod convex_hull;
+mod decal;
 mod fracture;
 mod fragment;
 mod glass_fracture;
@@ -62,6 +63,7 @@ pub use convex_hull::{
     convex_decomposition, convex_hull, convex_hull_of_points, ConvexHull, DecompositionOptions,
     HullError,
 };
+pub use decal::{project_decal, Decal, DecalError, DecalOptions};
 pub use fracture::{fracture, Method};
 pub use fragment::{BreakPolicy, FractureError, Fragment, ROOT_ID};
 pub use glass_fracture::{

@@ -1,0 +1,308 @@
+//! `scene-bench`: frame times of the destruction world (prints numbers; never a pass or
+//! fail on speed).
+//!
+//! 1. Every named scene: the median and worst Rapier step, the worst fracture frame, the
+//!    most fragments and the final-state hash.
+//! 2. Steps with 400 fragments awake.
+//! 3. The frame in which a bunny breaks into 100 pieces, colliders included (the
+//!    thesis's measure), on bunny-small and bunny-large from ../shared/meshes (skipped
+//!    with a message where absent) and on the built-in bunny.
+//!
+//! `cargo run --release -p shardkit-bench --bin scene-bench [-- --steps N --repeat R]`
+
+use shardkit::{Mesh, Solid};
+use shardkit_bench::load_obj;
+use shardkit_rapier::{
+    run_scene, Breakage, Budgets, DestructionWorld, Material, Motion, WorldOptions, SCENE_NAMES,
+};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+fn median(v: &mut [f64]) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn max(v: &[f64]) -> f64 {
+    v.iter().copied().fold(f64::NAN, f64::max)
+}
+
+/// `mesh` scaled to `height` with its feet at y = 0 and its middle on the y axis.
+fn stand(mesh: &Mesh, height: f32) -> Result<Solid, String> {
+    let (lo, hi) = mesh.bounds();
+    let s = height / (hi[1] - lo[1]);
+    let c = [(lo[0] + hi[0]) * 0.5, lo[1], (lo[2] + hi[2]) * 0.5];
+    let m = mesh
+        .map_positions(|p| [(p[0] - c[0]) * s, (p[1] - c[1]) * s, (p[2] - c[2]) * s])
+        .map_err(|e| e.to_string())?;
+    Solid::new(m).map_err(|e| e.to_string())
+}
+
+/// One fracture frame: a fresh world with a floor and `solid` on it, broken at its
+/// centre of mass into `breakage`; returns (frame, physics, fracture, colliders) ms and
+/// the fragments made (tiny ones merged into a sibling's body included).
+fn fracture_frame(
+    solid: &Solid,
+    breakage: &Breakage,
+) -> Result<(f64, f64, f64, f64, usize), String> {
+    let options = WorldOptions {
+        budgets: Budgets {
+            max_fragments: 1000,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let mut w = DestructionWorld::new(options).map_err(|e| e.to_string())?;
+    w.add_static_box([0.0, -0.5, 0.0], [20.0, 0.5, 20.0])
+        .map_err(|e| e.to_string())?;
+    let material = Material {
+        density: 1000.0,
+        strength: 1e9,
+        breakage: breakage.clone(),
+        ..Default::default()
+    };
+    let id = w
+        .add_destructible(
+            solid.clone(),
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 1.0],
+            Motion::Dynamic,
+            material,
+        )
+        .map_err(|e| e.to_string())?;
+    // Settle contacts first, so the frame measured is an ordinary one plus the fracture.
+    for _ in 0..3 {
+        w.step();
+    }
+    let c = w.object(id).ok_or("object gone")?.center_of_mass;
+    w.break_at(id, c, [0.0, 0.0, 0.0])
+        .map_err(|e| e.to_string())?;
+    let r = w.step();
+    let f = r.fractures.first().ok_or("no fracture happened")?;
+    Ok((
+        r.physics_ms + r.fracture_ms,
+        r.physics_ms,
+        f.fracture_ms,
+        f.collider_ms,
+        f.fragments.len() + f.tiny,
+    ))
+}
+
+/// Physics ms of the steps with 380 or more fragments awake, after a 1 m crate breaks
+/// into 400 pieces 1 m above the floor; and the most fragments awake.
+fn pile_400(steps: u64) -> Result<(Vec<f64>, usize), String> {
+    let options = WorldOptions {
+        budgets: Budgets {
+            max_fragments: 1000,
+            tiny: shardkit_rapier::TinyFragments::Keep,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let mut w = DestructionWorld::new(options).map_err(|e| e.to_string())?;
+    w.add_static_box([0.0, -0.5, 0.0], [20.0, 0.5, 20.0])
+        .map_err(|e| e.to_string())?;
+    let cube = Solid::new(shardkit::builtin::cube(1.0)).map_err(|e| e.to_string())?;
+    let material = Material {
+        density: 1000.0,
+        strength: 1e9,
+        breakage: Breakage::Planar {
+            pieces: 400,
+            radius: 0.4,
+            axes: [true; 3],
+        },
+        ..Default::default()
+    };
+    let id = w
+        .add_destructible(
+            cube,
+            [0.0, 1.5, 0.0],
+            [0.0, 0.0, 0.0, 1.0],
+            Motion::Fixed,
+            material,
+        )
+        .map_err(|e| e.to_string())?;
+    w.break_at(id, [0.0, 1.5, 0.0], [0.0; 3])
+        .map_err(|e| e.to_string())?;
+    let mut busy = Vec::new();
+    let mut most = 0;
+    for _ in 0..steps {
+        let r = w.step();
+        most = most.max(r.active_fragments);
+        if r.active_fragments >= 380 && r.fractures.is_empty() {
+            busy.push(r.physics_ms);
+        }
+    }
+    Ok((busy, most))
+}
+
+fn main() -> ExitCode {
+    let mut steps = 300u64;
+    let mut repeat = 5usize;
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        let v = args.next().and_then(|v| v.parse::<u64>().ok());
+        match (a.as_str(), v) {
+            ("--steps", Some(v)) if v > 0 => steps = v,
+            ("--repeat", Some(v)) if v > 0 => repeat = v as usize,
+            _ => {
+                eprintln!("usage: scene-bench [--steps N] [--repeat R]");
+                return ExitCode::from(2);
+            }
+        }
+    }
+    println!(
+        "threads: {} (RAYON_NUM_THREADS to change)",
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    );
+    println!("\n## Named scenes, {steps} steps of 1/60 s\n");
+    println!("| scene | median step | worst step | worst fracture frame | fractures | most fragments | final hash |");
+    println!("|---|---|---|---|---|---|---|");
+    for name in SCENE_NAMES {
+        let run = match run_scene(name, steps, 1) {
+            Ok(r) => r,
+            Err(e) => {
+                eprintln!("{name}: {e}");
+                return ExitCode::FAILURE;
+            }
+        };
+        let mut phys: Vec<f64> = run.steps.iter().map(|s| s.report.physics_ms).collect();
+        let frames: Vec<f64> = run
+            .steps
+            .iter()
+            .filter(|s| !s.report.fractures.is_empty())
+            .map(|s| s.report.physics_ms + s.report.fracture_ms)
+            .collect();
+        let fractures: usize = run.steps.iter().map(|s| s.report.fractures.len()).sum();
+        let most = run
+            .steps
+            .iter()
+            .map(|s| s.report.fragments)
+            .max()
+            .unwrap_or(0);
+        let worst = max(&phys);
+        println!(
+            "| {name} | {:.2} ms | {:.2} ms | {:.1} ms | {fractures} | {most} | {:016x} |",
+            median(&mut phys),
+            worst,
+            max(&frames),
+            run.hash
+        );
+    }
+
+    println!("\n## Steps with about 400 fragments awake\n");
+    // The stress scene makes 400; a 400-piece pile is the other case.
+    match run_scene("stress", steps.max(240), 1) {
+        Ok(run) => {
+            let mut busy: Vec<f64> = run
+                .steps
+                .iter()
+                .filter(|s| s.report.active_fragments >= 380 && s.report.fractures.is_empty())
+                .map(|s| s.report.physics_ms)
+                .collect();
+            let most = run
+                .steps
+                .iter()
+                .map(|s| s.report.active_fragments)
+                .max()
+                .unwrap_or(0);
+            println!(
+                "stress: {} steps with >= 380 awake (most {most}): median {:.2} ms, worst {:.2} ms",
+                busy.len(),
+                median(&mut busy),
+                max(&busy)
+            );
+        }
+        Err(e) => eprintln!("stress: {e}"),
+    }
+
+    // A 1 m crate broken into 400 pieces above the floor: the pieces fall and pile up.
+    match pile_400(steps.clamp(60, 240)) {
+        Ok((mut busy, most)) => println!(
+            "pile-400: {} steps with >= 380 awake (most {most}): median {:.2} ms, worst {:.2} ms",
+            busy.len(),
+            median(&mut busy),
+            max(&busy)
+        ),
+        Err(e) => {
+            eprintln!("pile-400: {e}");
+            return ExitCode::FAILURE;
+        }
+    }
+
+    println!("\n## The fracture frame: a bunny into 100 pieces, colliders included (median of {repeat})\n");
+    println!("| mesh | triangles | method | frame | physics | fracture | colliders | fragments |");
+    println!("|---|---|---|---|---|---|---|---|");
+    let shared = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/meshes");
+    let mut meshes: Vec<(String, Mesh)> =
+        vec![("builtin bunny".into(), shardkit::builtin::bunny())];
+    for name in ["bunny-small", "bunny-large"] {
+        let p: PathBuf = shared.join(format!("{name}.obj"));
+        if !Path::new(&p).is_file() {
+            println!("SKIP {name}: {} absent", p.display());
+            continue;
+        }
+        match load_obj(&p) {
+            Ok(m) => meshes.push((name.to_string(), m)),
+            Err(e) => {
+                eprintln!("{e}");
+                return ExitCode::FAILURE;
+            }
+        }
+    }
+    for (name, mesh) in &meshes {
+        let solid = match stand(mesh, 0.5) {
+            Ok(s) => s,
+            Err(e) => {
+                eprintln!("{name}: {e}");
+                return ExitCode::FAILURE;
+            }
+        };
+        for (method, breakage) in [
+            (
+                "planar",
+                Breakage::Planar {
+                    pieces: 100,
+                    radius: 0.1,
+                    axes: [true; 3],
+                },
+            ),
+            (
+                "voronoi",
+                Breakage::Voronoi {
+                    pieces: 100,
+                    radius: 0.5,
+                    falloff: 0.0,
+                },
+            ),
+        ] {
+            let mut rows = Vec::new();
+            for _ in 0..repeat {
+                match fracture_frame(&solid, &breakage) {
+                    Ok(r) => rows.push(r),
+                    Err(e) => {
+                        eprintln!("{name} {method}: {e}");
+                        return ExitCode::FAILURE;
+                    }
+                }
+            }
+            let col = |f: fn(&(f64, f64, f64, f64, usize)) -> f64| {
+                let mut v: Vec<f64> = rows.iter().map(f).collect();
+                median(&mut v)
+            };
+            println!(
+                "| {name} | {} | {method} | {:.1} ms | {:.2} ms | {:.1} ms | {:.1} ms | {} |",
+                solid.mesh().triangle_count(),
+                col(|r| r.0),
+                col(|r| r.1),
+                col(|r| r.2),
+                col(|r| r.3),
+                rows[0].4
+            );
+        }
+    }
+    ExitCode::SUCCESS
+}
