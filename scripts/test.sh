@@ -9,3 +9,4 @@ cd "$(dirname "$0")/.."
 cargo test --workspace --all-targets --all-features "$@"
 cargo test -p shardkit --no-default-features --lib
 cargo test --workspace --doc --all-features
+./scripts/test-gltf.sh

@@ -1,7 +1,10 @@
 //! `shardkit`: the command-line front end. It translates arguments and files into calls
-//! of the `shardkit` crate and prints what they return; it holds no geometry of its own.
+//! of the `shardkit` and `shardkit-io` crates and prints what they return; it holds no
+//! geometry of its own.
 
-mod obj;
+mod batch;
+mod fracture_job;
+mod scene;
 
 /// `println!` that ignores a closed stdout (`shardkit ... | head`) instead of panicking.
 macro_rules! outln {
@@ -10,15 +13,16 @@ macro_rules! outln {
         let _ = writeln!(std::io::stdout(), $($t)*);
     }};
 }
+pub(crate) use outln;
 
 use clap::{Parser, Subcommand};
+use fracture_job::FractureArgs;
 use serde_json::{json, Value};
 use shardkit::{
-    builtin, check_closed, check_degenerate, fracture, inspect, plane_split, repair, split_islands,
-    volume, CutOptions, CutPoint, GlassOptions, GlassPattern, Mesh, MeshReport,
-    Method as FractureMethod, Normals, PatternOptions, PlanarOptions, Plane, RepairOptions, Sites,
-    Solid, VoronoiOptions,
+    builtin, check_closed, check_degenerate, inspect, plane_split, split_islands, volume,
+    CutOptions, Mesh, MeshReport, Plane, RepairOptions,
 };
+use shardkit_io::{read_scene, repair_mesh, write_pieces, Group, Object, Piece, Scene};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -27,7 +31,7 @@ use std::time::Instant;
 #[command(
     name = "shardkit",
     version,
-    about = "Cut, check and repair triangle meshes"
+    about = "Cut, fracture, check and repair triangle meshes (OBJ, glTF/GLB, PLY)"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -36,87 +40,66 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Cut a mesh by a plane, check every piece, and write the pieces as OBJ objects.
+    /// Cut a mesh by a plane, check every piece, and write the pieces.
     Slice {
-        /// An OBJ file, or a built-in mesh: builtin:cube, builtin:sphere, builtin:torus,
-        /// builtin:box-with-hole, builtin:bunny.
+        /// An OBJ, glTF, GLB or PLY file, or a built-in mesh: builtin:cube,
+        /// builtin:sphere, builtin:torus, builtin:box-with-hole, builtin:bunny. All
+        /// objects of a file are cut together.
         input: String,
         /// The plane as PX,PY,PZ,NX,NY,NZ (a point and a normal). Default: through the
         /// centre of the bounds, with normal 1,0,0.
         #[arg(long, value_parser = parse_plane, allow_hyphen_values = true)]
         plane: Option<[f64; 6]>,
-        /// Output OBJ file, one object per piece.
+        /// Output file, one object or node per piece: .obj, .glb or .gltf.
         #[arg(short, long)]
         output: Option<PathBuf>,
         /// Keep each side as one piece even if it falls apart into islands.
         #[arg(long)]
         keep_islands: bool,
-        /// Close holes and drop degenerate or duplicate faces before cutting.
+        /// Repair first (merge vertices, drop bad faces, orient, close holes).
         #[arg(long)]
         repair: bool,
         /// Print the result as JSON.
         #[arg(long)]
         json: bool,
     },
-    /// Break a mesh into fragments and write them as OBJ objects.
+    /// Break every object of a mesh file (or every file of a folder) into fragments.
     Fracture {
-        /// An OBJ file or a built-in mesh name (see `slice`).
+        /// A mesh file or built-in name (see `slice`), or a folder: then every OBJ,
+        /// glTF, GLB and PLY file below it is fractured, in parallel, into -o's folder.
         input: String,
-        /// How to break it.
-        #[arg(long, value_enum, default_value_t = Method::Planar)]
-        method: Method,
-        /// How many fragments: at least this many for planar; the number of sites for
-        /// voronoi; about this many pattern sites for glass.
-        #[arg(long, default_value_t = 8)]
-        pieces: usize,
-        /// Seed of the random planes or sites.
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
-        /// Impact point X,Y,Z. Planar: cuts pass through it (or near it, with --radius).
-        /// Voronoi: sites cluster within --radius of it. Glass: the pattern's centre
-        /// (default: the centre of mass).
-        #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
-        impact: Option<[f64; 3]>,
-        /// Planar: cuts pass within this distance of the impact point. Voronoi: sites lie
-        /// within it (default: half the mesh's size). Glass: the pattern's radius
-        /// (default: half the pane's size).
-        #[arg(long)]
-        radius: Option<f64>,
-        /// Voronoi with --impact: how strongly sites cluster at the impact point (0 or more).
-        #[arg(long, default_value_t = 1.0)]
-        falloff: f64,
-        /// Glass: the pane's normal X,Y,Z (default: its thin direction).
-        #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
-        normal: Option<[f64; 3]>,
-        /// Axes the plane normals may use, e.g. "xz" for a wall standing in the xz plane.
-        #[arg(long, default_value = "xyz")]
-        axes: String,
-        /// Close holes and drop degenerate or duplicate faces first.
-        #[arg(long)]
-        repair: bool,
-        /// Output OBJ file, one object per fragment.
+        #[command(flatten)]
+        args: FractureArgs,
+        /// Output file (.glb, .gltf or .obj), or, for a folder input, output folder.
         #[arg(short, long)]
         output: Option<PathBuf>,
-        /// Print one record per fragment and the time as JSON.
+        /// Folder input: the format of the output files.
+        #[arg(long, value_enum, default_value_t = batch::OutputFormat::Glb)]
+        format: batch::OutputFormat,
+        /// Folder input: how many files to fracture at once (default: one per core).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Print one record per fragment (per file, for a folder) as JSON.
         #[arg(long)]
         json: bool,
     },
     /// Report closedness, orientation, volume, components and problems of a mesh.
     Validate {
-        /// An OBJ file or a built-in mesh name (see `slice`).
+        /// A mesh file or a built-in mesh name (see `slice`).
         input: String,
-        /// Exit with status 1 unless the mesh is closed, oriented and non-degenerate.
+        /// Exit with status 1 unless every object is closed, oriented and non-degenerate.
         #[arg(long)]
         strict: bool,
         /// Print the report as JSON.
         #[arg(long)]
         json: bool,
     },
-    /// Close holes and drop degenerate or duplicate faces, then write the mesh as OBJ.
+    /// Merge duplicate vertices, drop degenerate and duplicate faces, orient faces
+    /// coherently (outward) and close holes, then write the mesh.
     Repair {
-        /// An OBJ file or a built-in mesh name.
+        /// A mesh file or a built-in mesh name.
         input: String,
-        /// Output OBJ file.
+        /// Output file: .obj, .glb or .gltf.
         #[arg(short, long)]
         output: PathBuf,
         /// Largest hole, in boundary edges, to close.
@@ -126,83 +109,72 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Run a named physics scene headless: bunny-drop, wall-shot, glass-pane, tower,
+    /// stress. Prints each step's physics and fracture time, the counts of bodies,
+    /// fragments and triangles, and a hash of the final state.
+    Scene {
+        /// The scene's name.
+        name: String,
+        /// Steps of 1/60 s to run.
+        #[arg(long, default_value_t = 240)]
+        steps: u64,
+        /// Seed of the fractures.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Print every step as JSON.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
-/// Fracture methods.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-enum Method {
-    /// Repeated plane cuts (thesis 3.4).
-    Planar,
-    /// 3D Voronoi cells of random sites inside the mesh (clustered at --impact if given).
-    Voronoi,
-    /// A radial and concentric glass pattern placed at the impact point, through the
-    /// thickness of a thin object (thesis 4).
-    Glass,
-}
-
-impl Method {
-    fn name(self) -> &'static str {
-        match self {
-            Method::Planar => "planar",
-            Method::Voronoi => "voronoi",
-            Method::Glass => "glass",
-        }
-    }
-}
-
-/// The centre of mass of a solid.
-fn solid_centre(solid: &Solid) -> [f64; 3] {
-    shardkit::mass_properties(solid.mesh()).centroid
-}
-
-fn parse_point(s: &str) -> Result<[f64; 3], String> {
+fn parse_numbers<const N: usize>(s: &str, what: &str) -> Result<[f64; N], String> {
     let v: Vec<f64> = s
         .split(',')
         .map(|x| x.trim().parse::<f64>())
         .collect::<Result<_, _>>()
         .map_err(|e| format!("'{s}': {e}"))?;
-    <[f64; 3]>::try_from(v.as_slice()).map_err(|_| format!("'{s}': expected 3 numbers X,Y,Z"))
+    if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+        return Err(format!("'{s}': {x} is not a finite number"));
+    }
+    <[f64; N]>::try_from(v.as_slice()).map_err(|_| format!("'{s}': expected {N} numbers {what}"))
+}
+
+pub(crate) fn parse_point(s: &str) -> Result<[f64; 3], String> {
+    parse_numbers::<3>(s, "X,Y,Z")
 }
 
 fn parse_plane(s: &str) -> Result<[f64; 6], String> {
-    let v: Vec<f64> = s
-        .split(',')
-        .map(|x| x.trim().parse::<f64>())
-        .collect::<Result<_, _>>()
-        .map_err(|e| format!("'{s}': {e}"))?;
-    <[f64; 6]>::try_from(v.as_slice())
-        .map_err(|_| format!("'{s}': expected 6 numbers PX,PY,PZ,NX,NY,NZ"))
+    parse_numbers::<6>(s, "PX,PY,PZ,NX,NY,NZ")
 }
 
-fn load(input: &str) -> Result<Mesh, String> {
+/// Reads an input: a built-in mesh (one object) or any file `shardkit-io` reads.
+pub(crate) fn load(input: &str) -> Result<Scene, String> {
     if let Some(name) = input.strip_prefix("builtin:") {
-        return builtin::builtin(name).ok_or_else(|| {
+        let mesh = builtin::builtin(name).ok_or_else(|| {
             format!(
                 "unknown built-in mesh '{name}' (known: {})",
                 builtin::BUILTIN_NAMES.join(", ")
             )
-        });
+        })?;
+        return Ok(Scene::single(name, mesh));
     }
-    obj::read_obj_merged(Path::new(input)).map_err(|e| e.to_string())
+    read_scene(Path::new(input)).map_err(|e| e.to_string())
 }
 
-/// Loads an input, repaired first (holes closed, bad faces dropped) if asked.
-fn load_repaired(input: &str, do_repair: bool) -> Result<Mesh, String> {
-    let mesh = load(input)?;
-    if !do_repair {
-        return Ok(mesh);
+/// Repairs every object of a scene in place ([`repair_mesh`]).
+pub(crate) fn repair_scene(
+    input: &str,
+    scene: &mut Scene,
+    max_hole_edges: usize,
+) -> Result<Vec<shardkit_io::FullRepairReport>, String> {
+    let mut reports = Vec::new();
+    for o in &mut scene.objects {
+        let (m, r) = repair_mesh(&o.mesh, &RepairOptions { max_hole_edges })
+            .map_err(|e| format!("{input}: object {:?}: {e}", o.name))?;
+        o.mesh = m;
+        reports.push(r);
     }
-    repair(&mesh, &RepairOptions::default())
-        .map(|(m, _)| m)
-        .map_err(|e| format!("{input}: {e}"))
-}
-
-/// The objects of an input: a built-in mesh is one object.
-fn load_objects(input: &str) -> Result<Vec<(String, Mesh)>, String> {
-    if input.starts_with("builtin:") {
-        return Ok(vec![(input.to_string(), load(input)?)]);
-    }
-    obj::read_obj(Path::new(input)).map_err(|e| e.to_string())
+    Ok(reports)
 }
 
 fn report_json(r: &MeshReport) -> Value {
@@ -257,247 +229,293 @@ fn warnings(r: &MeshReport) -> Vec<String> {
     w
 }
 
+pub(crate) fn print_json(v: &Value) -> Result<(), String> {
+    outln!(
+        "{}",
+        serde_json::to_string_pretty(v).map_err(|e| e.to_string())?
+    );
+    Ok(())
+}
+
+fn validate(input: &str, strict: bool, json: bool) -> Result<bool, String> {
+    // A file of several objects (pieces) is valid when every object is.
+    let scene = load(input)?;
+    let reports: Vec<(String, MeshReport, Vec<String>)> = scene
+        .objects
+        .iter()
+        .map(|o| {
+            let r = inspect(&o.mesh);
+            let p = problems(&r);
+            (o.name.clone(), r, p)
+        })
+        .collect();
+    let ok = reports.iter().all(|(_, _, p)| p.is_empty());
+    if json {
+        let objs: Vec<Value> = reports
+            .iter()
+            .map(|(n, r, p)| {
+                let mut v = report_json(r);
+                v["name"] = json!(n);
+                v["problems"] = json!(p);
+                v["warnings"] = json!(warnings(r));
+                v
+            })
+            .collect();
+        let mut v = if objs.len() == 1 {
+            objs[0].clone()
+        } else {
+            json!({
+                "closed": reports.iter().all(|(_, r, _)| r.closed),
+                "oriented": reports.iter().all(|(_, r, _)| r.oriented),
+                "volume": reports.iter().map(|(_, r, _)| r.volume).sum::<f64>(),
+                "components": reports.iter().map(|(_, r, _)| r.components).sum::<usize>(),
+                "triangles": reports.iter().map(|(_, r, _)| r.triangles).sum::<usize>(),
+                "objects": objs,
+            })
+        };
+        v["input"] = json!(input);
+        v["valid"] = json!(ok);
+        v["materials"] = json!(scene.materials.iter().map(|m| &m.name).collect::<Vec<_>>());
+        print_json(&v)?;
+    } else {
+        outln!("{input}: {} object(s)", reports.len());
+        for (n, r, probs) in &reports {
+            outln!(
+                "  {n}: {} vertices ({} positions), {} triangles, {} component(s)",
+                r.vertices,
+                r.points,
+                r.triangles,
+                r.components
+            );
+            outln!(
+                "    closed: {}, oriented: {}, volume: {:.6e}",
+                yes(r.closed),
+                yes(r.oriented),
+                r.volume
+            );
+            for p in probs {
+                outln!("    problem: {p}");
+            }
+            for w in warnings(r) {
+                outln!("    warning: {w}");
+            }
+        }
+        outln!("  {}", if ok { "no problems" } else { "problems found" });
+    }
+    Ok(!strict || ok)
+}
+
+fn repair(input: &str, output: &Path, max_hole_edges: usize, json: bool) -> Result<bool, String> {
+    let mut scene = load(input)?;
+    let reports = repair_scene(input, &mut scene, max_hole_edges)?;
+    let group = Group {
+        name: "repaired".into(),
+        pieces: scene
+            .objects
+            .iter()
+            .map(|o| Piece {
+                name: o.name.clone(),
+                mesh: &o.mesh,
+                info: None,
+                colliders: Vec::new(),
+            })
+            .collect(),
+    };
+    write_pieces(output, &[group], &scene).map_err(|e| e.to_string())?;
+    let results: Vec<(&Object, MeshReport)> = scene
+        .objects
+        .iter()
+        .map(|o| (o, inspect(&o.mesh)))
+        .collect();
+    let sum = |f: fn(&shardkit_io::FullRepairReport) -> usize| reports.iter().map(f).sum::<usize>();
+    if json {
+        let mut v = json!({
+            "input": input,
+            "output": output.display().to_string(),
+            "vertices_merged": sum(|r| r.vertices_merged),
+            "degenerate_removed": sum(|r| r.degenerate_removed),
+            "duplicates_removed": sum(|r| r.duplicates_removed),
+            "triangles_flipped": sum(|r| r.triangles_flipped),
+            "holes_closed": sum(|r| r.holes_closed),
+            "holes_left": sum(|r| r.holes_left),
+            "triangles_added": sum(|r| r.triangles_added),
+            "objects": results.iter().map(|(o, r)| {
+                let mut v = report_json(r);
+                v["name"] = json!(o.name);
+                v
+            }).collect::<Vec<_>>(),
+        });
+        if let [(_, r)] = results.as_slice() {
+            v["result"] = report_json(r);
+        }
+        print_json(&v)?;
+    } else {
+        outln!(
+            "{input}: merged {} vertices, removed {} degenerate and {} duplicate triangles, flipped {}, closed {} holes ({} triangles), left {} open",
+            sum(|r| r.vertices_merged), sum(|r| r.degenerate_removed), sum(|r| r.duplicates_removed),
+            sum(|r| r.triangles_flipped), sum(|r| r.holes_closed), sum(|r| r.triangles_added), sum(|r| r.holes_left)
+        );
+        for (o, r) in &results {
+            outln!(
+                "  {}: closed: {}, oriented: {}, volume {:.6e}",
+                o.name,
+                yes(r.closed),
+                yes(r.oriented),
+                r.volume
+            );
+        }
+        outln!("  wrote {}", output.display());
+    }
+    Ok(true)
+}
+
+fn slice(
+    input: &str,
+    plane: Option<[f64; 6]>,
+    output: Option<&Path>,
+    keep_islands: bool,
+    do_repair: bool,
+    json: bool,
+) -> Result<bool, String> {
+    let mut scene = load(input)?;
+    if do_repair {
+        repair_scene(input, &mut scene, RepairOptions::default().max_hole_edges)?;
+    }
+    let mesh = scene.merged().map_err(|e| format!("{input}: {e}"))?;
+    check_closed(&mesh)
+        .map_err(|e| format!("{input}: {e}; the cut needs a closed mesh (try --repair)"))?;
+    check_degenerate(&mesh).map_err(|e| format!("{input}: {e} (try --repair)"))?;
+    let [px, py, pz, nx, ny, nz] = plane.unwrap_or_else(|| {
+        let (lo, hi) = mesh.bounds();
+        let c = [0, 1, 2].map(|k| (lo[k] as f64 + hi[k] as f64) * 0.5);
+        [c[0], c[1], c[2], 1.0, 0.0, 0.0]
+    });
+    let plane = Plane::new([px, py, pz], [nx, ny, nz]).map_err(|e| e.to_string())?;
+    let start = Instant::now();
+    let split = plane_split(&mesh, &plane, &CutOptions::default()).map_err(|e| e.to_string())?;
+    let mut pieces: Vec<(String, Mesh)> = Vec::new();
+    for (side, m) in [("below", split.below), ("above", split.above)] {
+        let Some(m) = m else { continue };
+        let parts = if keep_islands {
+            vec![m]
+        } else {
+            split_islands(&m)
+        };
+        for (i, p) in parts.into_iter().enumerate() {
+            pieces.push((format!("{side}_{i}"), p));
+        }
+    }
+    let ms = start.elapsed().as_secs_f64() * 1e3;
+    let input_volume = volume(&mesh);
+    let total: f64 = pieces.iter().map(|(_, p)| volume(p)).sum();
+    let reports: Vec<MeshReport> = pieces.iter().map(|(_, p)| inspect(p)).collect();
+    let all_ok = reports.iter().all(|r| problems(r).is_empty());
+    if let Some(out) = output {
+        let group = Group {
+            name: "pieces".into(),
+            pieces: pieces
+                .iter()
+                .map(|(n, m)| Piece {
+                    name: n.clone(),
+                    mesh: m,
+                    info: None,
+                    colliders: Vec::new(),
+                })
+                .collect(),
+        };
+        write_pieces(out, &[group], &scene).map_err(|e| e.to_string())?;
+    }
+    let rel = (total - input_volume).abs() / input_volume.abs().max(f64::MIN_POSITIVE);
+    if json {
+        print_json(&json!({
+            "input": input,
+            "plane": [px, py, pz, nx, ny, nz],
+            "cut_ms": ms,
+            "input_volume": input_volume,
+            "pieces_volume": total,
+            "volume_relative_error": rel,
+            "valid": all_ok,
+            "output": output.map(|o| o.display().to_string()),
+            "pieces": pieces.iter().zip(&reports).map(|((n, _), r)| {
+                let mut v = report_json(r);
+                v["name"] = json!(n);
+                v["problems"] = json!(problems(r));
+                v
+            }).collect::<Vec<_>>(),
+        }))?;
+    } else {
+        outln!(
+            "{input}: {} triangles cut into {} pieces in {ms:.3} ms",
+            mesh.triangle_count(),
+            pieces.len()
+        );
+        for ((n, _), r) in pieces.iter().zip(&reports) {
+            let pr = problems(r);
+            outln!(
+                "  {n}: {} triangles, volume {:.6e}, closed {}, oriented {}{}",
+                r.triangles,
+                r.volume,
+                yes(r.closed),
+                yes(r.oriented),
+                if pr.is_empty() {
+                    String::new()
+                } else {
+                    format!(", problems: {}", pr.join("; "))
+                }
+            );
+        }
+        outln!("  volume: input {input_volume:.6e}, pieces {total:.6e} (relative error {rel:.1e})");
+        if let Some(o) = output {
+            outln!("  wrote {}", o.display());
+        }
+    }
+    Ok(all_ok)
+}
+
 fn run(cli: Cli) -> Result<bool, String> {
     match cli.command {
+        Command::Scene {
+            name,
+            steps,
+            seed,
+            json,
+        } => {
+            let report = scene::run_scene(&name, steps, seed)?;
+            if json {
+                outln!("{report}");
+            } else {
+                for line in scene::text(&report, 30) {
+                    outln!("{line}");
+                }
+            }
+            Ok(true)
+        }
         Command::Validate {
             input,
             strict,
             json,
-        } => {
-            // A file of several objects (pieces) is valid when every object is.
-            let objects = load_objects(&input)?;
-            let reports: Vec<(String, MeshReport, Vec<String>)> = objects
-                .iter()
-                .map(|(n, m)| {
-                    let r = inspect(m);
-                    let p = problems(&r);
-                    (n.clone(), r, p)
-                })
-                .collect();
-            let ok = reports.iter().all(|(_, _, p)| p.is_empty());
-            if json {
-                let objs: Vec<Value> = reports
-                    .iter()
-                    .map(|(n, r, p)| {
-                        let mut v = report_json(r);
-                        v["name"] = json!(n);
-                        v["problems"] = json!(p);
-                        v["warnings"] = json!(warnings(r));
-                        v
-                    })
-                    .collect();
-                let mut v = if objs.len() == 1 {
-                    objs[0].clone()
-                } else {
-                    json!({
-                        "closed": reports.iter().all(|(_, r, _)| r.closed),
-                        "oriented": reports.iter().all(|(_, r, _)| r.oriented),
-                        "volume": reports.iter().map(|(_, r, _)| r.volume).sum::<f64>(),
-                        "components": reports.iter().map(|(_, r, _)| r.components).sum::<usize>(),
-                        "triangles": reports.iter().map(|(_, r, _)| r.triangles).sum::<usize>(),
-                        "objects": objs,
-                    })
-                };
-                v["input"] = json!(input);
-                v["valid"] = json!(ok);
-                outln!(
-                    "{}",
-                    serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?
-                );
-            } else {
-                outln!("{input}: {} object(s)", reports.len());
-                for (n, r, probs) in &reports {
-                    outln!(
-                        "  {n}: {} vertices ({} positions), {} triangles, {} component(s)",
-                        r.vertices,
-                        r.points,
-                        r.triangles,
-                        r.components
-                    );
-                    outln!(
-                        "    closed: {}, oriented: {}, volume: {:.6e}",
-                        yes(r.closed),
-                        yes(r.oriented),
-                        r.volume
-                    );
-                    for p in probs {
-                        outln!("    problem: {p}");
-                    }
-                    for w in warnings(r) {
-                        outln!("    warning: {w}");
-                    }
-                }
-                outln!("  {}", if ok { "no problems" } else { "problems found" });
-            }
-            Ok(!strict || ok)
-        }
+        } => validate(&input, strict, json),
         Command::Fracture {
             input,
-            method,
-            pieces,
-            seed,
-            impact,
-            radius,
-            falloff,
-            normal,
-            axes,
-            repair: do_repair,
+            args,
             output,
+            format,
+            jobs,
             json,
         } => {
-            let mesh = load_repaired(&input, do_repair)?;
-            let (lo, hi) = mesh.bounds();
-            let size = (0..3)
-                .map(|k| hi[k] as f64 - lo[k] as f64)
-                .fold(0.0, f64::max);
-            let point = match (impact, radius) {
-                (Some(p), Some(r)) => CutPoint::NearImpact {
-                    point: p,
-                    radius: r,
-                },
-                (Some(p), None) => CutPoint::Impact(p),
-                (None, None) => CutPoint::Centre,
-                (None, Some(_)) => return Err("--radius needs --impact".into()),
-            };
-            if let Some(c) = axes.chars().find(|c| !"xyz".contains(*c)) {
-                return Err(format!("--axes: '{c}' is not one of x, y, z"));
-            }
-            let normals = Normals::Axes {
-                x: axes.contains('x'),
-                y: axes.contains('y'),
-                z: axes.contains('z'),
-            };
-            let solid = Solid::new(mesh).map_err(|e| {
-                format!("{input}: {e}; fracture needs a closed mesh (try --repair)")
-            })?;
-            let how = match method {
-                Method::Planar => FractureMethod::Planar(PlanarOptions {
-                    pieces,
-                    seed,
-                    point,
-                    normals,
-                    ..PlanarOptions::default()
-                }),
-                Method::Voronoi => FractureMethod::Voronoi(VoronoiOptions {
-                    sites: match impact {
-                        Some(point) => Sites::Radial {
-                            count: pieces,
-                            point,
-                            radius: radius.unwrap_or(0.5 * size),
-                            falloff,
-                        },
-                        None => Sites::Uniform { count: pieces },
-                    },
-                    seed,
-                    ..VoronoiOptions::default()
-                }),
-                Method::Glass => {
-                    let pattern = GlassPattern::radial(&PatternOptions {
-                        seed,
-                        ..PatternOptions::with_sites(pieces)
-                    })
-                    .map_err(|e| format!("--pieces: {e}"))?;
-                    let impact = impact.unwrap_or(solid_centre(&solid));
-                    FractureMethod::Glass(
-                        pattern,
-                        GlassOptions {
-                            impact,
-                            radius: radius.unwrap_or(0.5 * size),
-                            normal,
-                            ..GlassOptions::default()
-                        },
-                    )
-                }
-            };
-            let start = Instant::now();
-            let frags = fracture(&solid, &how).map_err(|e| format!("{input}: {e}"))?;
-            let ms = start.elapsed().as_secs_f64() * 1e3;
-            if let Some(out) = &output {
-                let names: Vec<String> =
-                    (0..frags.len()).map(|i| format!("fragment_{i}")).collect();
-                let refs: Vec<(String, &Mesh)> = names
-                    .iter()
-                    .cloned()
-                    .zip(frags.iter().map(|f| f.mesh()))
-                    .collect();
-                obj::write_obj(out, &refs).map_err(|e| format!("{}: {e}", out.display()))?;
-            }
-            if json {
-                let v = json!({
-                    "input": input,
-                    "method": method.name(),
-                    "pieces_asked": pieces,
-                    "seed": seed,
-                    "fracture_ms": ms,
-                    "output": output.as_ref().map(|o| o.display().to_string()),
-                    "fragments": frags.iter().map(|f| json!({
-                        "vertices": f.mesh().vertex_count(),
-                        "triangles": f.mesh().triangle_count(),
-                        "volume": f.mass.volume,
-                        "centroid": f.mass.centroid,
-                        "id": f.id,
-                        "parent": f.parent,
-                        "depth": f.depth,
-                    })).collect::<Vec<_>>(),
-                });
-                outln!(
-                    "{}",
-                    serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?
-                );
+            if Path::new(&input).is_dir() {
+                let out = output.ok_or("a folder input needs -o OUTDIR")?;
+                batch::run_batch(Path::new(&input), &out, &args, format, jobs, json)
             } else {
-                let tris: usize = frags.iter().map(|f| f.mesh().triangle_count()).sum();
-                outln!(
-                    "{input}: {} fragments ({tris} triangles) in {ms:.3} ms",
-                    frags.len()
-                );
-                if let Some(o) = &output {
-                    outln!("  wrote {}", o.display());
-                }
+                fracture_job::fracture_one(&input, &args, output.as_deref(), json)
             }
-            Ok(true)
         }
         Command::Repair {
             input,
             output,
             max_hole_edges,
             json,
-        } => {
-            let mesh = load(&input)?;
-            let (fixed, rep) =
-                repair(&mesh, &RepairOptions { max_hole_edges }).map_err(|e| e.to_string())?;
-            obj::write_obj(&output, &[("repaired".to_string(), &fixed)])
-                .map_err(|e| format!("{}: {e}", output.display()))?;
-            let r = inspect(&fixed);
-            if json {
-                let v = json!({
-                    "input": input,
-                    "output": output.display().to_string(),
-                    "degenerate_removed": rep.degenerate_removed,
-                    "duplicates_removed": rep.duplicates_removed,
-                    "holes_closed": rep.holes_closed,
-                    "holes_left": rep.holes_left,
-                    "triangles_added": rep.triangles_added,
-                    "result": report_json(&r),
-                });
-                outln!(
-                    "{}",
-                    serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?
-                );
-            } else {
-                outln!(
-                    "{input}: removed {} degenerate and {} duplicate triangles, closed {} holes ({} triangles), left {} open",
-                    rep.degenerate_removed, rep.duplicates_removed, rep.holes_closed, rep.triangles_added, rep.holes_left
-                );
-                outln!(
-                    "  now closed: {}, oriented: {}, volume {:.6e}; wrote {}",
-                    yes(r.closed),
-                    yes(r.oriented),
-                    r.volume,
-                    output.display()
-                );
-            }
-            Ok(true)
-        }
+        } => repair(&input, &output, max_hole_edges, json),
         Command::Slice {
             input,
             plane,
@@ -505,98 +523,18 @@ fn run(cli: Cli) -> Result<bool, String> {
             keep_islands,
             repair: do_repair,
             json,
-        } => {
-            let mesh = load_repaired(&input, do_repair)?;
-            check_closed(&mesh)
-                .map_err(|e| format!("{input}: {e}; the cut needs a closed mesh (try --repair)"))?;
-            check_degenerate(&mesh).map_err(|e| format!("{input}: {e} (try --repair)"))?;
-            let [px, py, pz, nx, ny, nz] = plane.unwrap_or_else(|| {
-                let (lo, hi) = mesh.bounds();
-                let c = [0, 1, 2].map(|k| (lo[k] as f64 + hi[k] as f64) * 0.5);
-                [c[0], c[1], c[2], 1.0, 0.0, 0.0]
-            });
-            let plane = Plane::new([px, py, pz], [nx, ny, nz]).map_err(|e| e.to_string())?;
-            let start = Instant::now();
-            let split =
-                plane_split(&mesh, &plane, &CutOptions::default()).map_err(|e| e.to_string())?;
-            let mut pieces = Vec::new();
-            for (side, m) in [("below", split.below), ("above", split.above)] {
-                let Some(m) = m else { continue };
-                let parts = if keep_islands {
-                    vec![m]
-                } else {
-                    split_islands(&m)
-                };
-                for (i, p) in parts.into_iter().enumerate() {
-                    pieces.push((format!("{side}_{i}"), p));
-                }
-            }
-            let ms = start.elapsed().as_secs_f64() * 1e3;
-            let input_volume = volume(&mesh);
-            let total: f64 = pieces.iter().map(|(_, p)| volume(p)).sum();
-            let reports: Vec<MeshReport> = pieces.iter().map(|(_, p)| inspect(p)).collect();
-            let all_ok = reports.iter().all(|r| problems(r).is_empty());
-            if let Some(out) = &output {
-                let refs: Vec<(String, &Mesh)> =
-                    pieces.iter().map(|(n, m)| (n.clone(), m)).collect();
-                obj::write_obj(out, &refs).map_err(|e| format!("{}: {e}", out.display()))?;
-            }
-            let rel = (total - input_volume).abs() / input_volume.abs().max(f64::MIN_POSITIVE);
-            if json {
-                let v = json!({
-                    "input": input,
-                    "plane": [px, py, pz, nx, ny, nz],
-                    "cut_ms": ms,
-                    "input_volume": input_volume,
-                    "pieces_volume": total,
-                    "volume_relative_error": rel,
-                    "valid": all_ok,
-                    "output": output.as_ref().map(|o| o.display().to_string()),
-                    "pieces": pieces.iter().zip(&reports).map(|((n, _), r)| {
-                        let mut v = report_json(r);
-                        v["name"] = json!(n);
-                        v["problems"] = json!(problems(r));
-                        v
-                    }).collect::<Vec<_>>(),
-                });
-                outln!(
-                    "{}",
-                    serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?
-                );
-            } else {
-                outln!(
-                    "{input}: {} triangles cut into {} pieces in {ms:.3} ms",
-                    mesh.triangle_count(),
-                    pieces.len()
-                );
-                for ((n, _), r) in pieces.iter().zip(&reports) {
-                    let pr = problems(r);
-                    outln!(
-                        "  {n}: {} triangles, volume {:.6e}, closed {}, oriented {}{}",
-                        r.triangles,
-                        r.volume,
-                        yes(r.closed),
-                        yes(r.oriented),
-                        if pr.is_empty() {
-                            String::new()
-                        } else {
-                            format!(", problems: {}", pr.join("; "))
-                        }
-                    );
-                }
-                outln!(
-                    "  volume: input {input_volume:.6e}, pieces {total:.6e} (relative error {rel:.1e})"
-                );
-                if let Some(o) = &output {
-                    outln!("  wrote {}", o.display());
-                }
-            }
-            Ok(all_ok)
-        }
+        } => slice(
+            &input,
+            plane,
+            output.as_deref(),
+            keep_islands,
+            do_repair,
+            json,
+        ),
     }
 }
 
-fn yes(b: bool) -> &'static str {
+pub(crate) fn yes(b: bool) -> &'static str {
     if b {
         "yes"
     } else {

@@ -246,3 +246,382 @@ fn issue_closed_stdout_does_not_panic() {
     assert!(!err.contains("panicked"), "{err}");
     assert!(status.success(), "{status:?}: {err}");
 }
+
+fn json_of(o: &Output) -> serde_json::Value {
+    serde_json::from_slice(&o.stdout).unwrap_or_else(|e| {
+        panic!(
+            "{e}: {}\n{}",
+            String::from_utf8_lossy(&o.stdout),
+            String::from_utf8_lossy(&o.stderr)
+        )
+    })
+}
+
+fn ok(o: &Output) {
+    assert!(
+        o.status.success(),
+        "{}\n{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+/// An ASCII PLY unit cube (quads).
+const PLY_CUBE: &str =
+    "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\n\
+property float z\nelement face 6\nproperty list uchar int vertex_indices\nend_header\n\
+0 0 0\n1 0 0\n0 1 0\n1 1 0\n0 0 1\n1 0 1\n0 1 1\n1 1 1\n\
+4 0 2 3 1\n4 4 5 7 6\n4 0 1 5 4\n4 2 6 7 3\n4 0 4 6 2\n4 1 3 7 5\n";
+
+#[test]
+fn fracture_writes_a_glb_that_reads_back_closed_with_a_preview() {
+    let dir = out_dir("glb");
+    let glb = dir.join("torus.glb");
+    let png = dir.join("torus.png");
+    let o = shardkit(&[
+        "fracture",
+        "builtin:torus",
+        "--pieces",
+        "12",
+        "--seed",
+        "4",
+        "--colliders",
+        "--density",
+        "2.5",
+        "-o",
+        glb.to_str().unwrap(),
+        "--preview",
+        png.to_str().unwrap(),
+        "--json",
+    ]);
+    ok(&o);
+    let v = json_of(&o);
+    let frags = v["fragments"].as_array().unwrap().len();
+    assert!(frags >= 12);
+    // A group node, the fragments, a collider each.
+    assert_eq!(v["output_nodes"], 1 + 2 * frags);
+    assert_eq!(v["output_bytes"], std::fs::metadata(&glb).unwrap().len());
+    assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
+    let check = shardkit(&["validate", glb.to_str().unwrap(), "--strict", "--json"]);
+    ok(&check);
+    let c = json_of(&check);
+    // Collider nodes are collision-only: not read as objects.
+    assert_eq!(c["objects"].as_array().unwrap().len(), frags);
+    let total: f64 = v["fragments"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["volume"].as_f64().unwrap())
+        .sum();
+    assert!((c["volume"].as_f64().unwrap() - total).abs() < 1e-6 * total);
+}
+
+#[test]
+fn every_subcommand_reads_obj_gltf_glb_and_ply_and_speaks_json() {
+    let dir = out_dir("formats");
+    let ply = dir.join("cube.ply");
+    std::fs::write(&ply, PLY_CUBE).unwrap();
+    let glb = dir.join("torus.glb");
+    ok(&shardkit(&[
+        "repair",
+        "builtin:torus",
+        "-o",
+        glb.to_str().unwrap(),
+        "--json",
+    ]));
+    let gltf = dir.join("sphere.gltf");
+    ok(&shardkit(&[
+        "repair",
+        "builtin:sphere",
+        "-o",
+        gltf.to_str().unwrap(),
+    ]));
+    let obj = dir.join("box.obj");
+    ok(&shardkit(&[
+        "repair",
+        "builtin:box-with-hole",
+        "-o",
+        obj.to_str().unwrap(),
+    ]));
+    for input in [&ply, &glb, &gltf, &obj] {
+        let input = input.to_str().unwrap();
+        let v = json_of(&shardkit(&["validate", input, "--strict", "--json"]));
+        assert_eq!(v["valid"], true, "{input}: {v}");
+        let out = format!("{input}.sliced.glb");
+        let s = shardkit(&["slice", input, "-o", &out, "--json"]);
+        ok(&s);
+        assert_eq!(json_of(&s)["valid"], true, "{input}");
+        ok(&shardkit(&["validate", &out, "--strict"]));
+        let out = format!("{input}.repaired.ply.obj");
+        let r = shardkit(&["repair", input, "-o", &out, "--json"]);
+        ok(&r);
+        assert_eq!(json_of(&r)["objects"][0]["closed"], true, "{input}");
+        let out = format!("{input}.fractured.gltf");
+        let f = shardkit(&["fracture", input, "--pieces", "5", "-o", &out, "--json"]);
+        ok(&f);
+        assert!(json_of(&f)["fragments"].as_array().unwrap().len() >= 5);
+        ok(&shardkit(&["validate", &out, "--strict"]));
+    }
+    // A bad file names itself and where it is broken, in every subcommand.
+    let bad = dir.join("bad.ply");
+    std::fs::write(&bad, PLY_CUBE.replace("4 1 3 7 5", "4 1 3 7 50")).unwrap();
+    for args in [
+        vec!["validate"],
+        vec!["slice"],
+        vec!["fracture"],
+        vec!["repair", "-o", "/tmp/x.obj"],
+    ] {
+        let mut a = args.clone();
+        a.insert(1, bad.to_str().unwrap());
+        let o = shardkit(&a);
+        assert_eq!(o.status.code(), Some(1), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains("bad.ply: line 23 (face 5): refers to vertex 50"),
+            "{err}"
+        );
+    }
+}
+
+/// Writes `copies` OBJ files of `builtin` into a fresh folder, plus `extra` files.
+fn mesh_folder(name: &str, builtin: &str, copies: usize, extra: &[(&str, &str)]) -> PathBuf {
+    let dir = out_dir(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("sub")).unwrap();
+    let first = dir.join("m0.obj");
+    ok(&shardkit(&[
+        "repair",
+        builtin,
+        "-o",
+        first.to_str().unwrap(),
+    ]));
+    for k in 1..copies {
+        std::fs::copy(
+            &first,
+            dir.join(if k % 3 == 0 {
+                format!("sub/m{k}.obj")
+            } else {
+                format!("m{k}.obj")
+            }),
+        )
+        .unwrap();
+    }
+    for (file, text) in extra {
+        std::fs::write(dir.join(file), text).unwrap();
+    }
+    dir
+}
+
+#[test]
+fn batch_fractures_a_folder_skips_bad_files_and_reports_them() {
+    let src = mesh_folder(
+        "batch-src",
+        "builtin:torus",
+        4,
+        &[
+            ("cube.ply", PLY_CUBE),
+            ("broken.obj", "v 0 0 0\nf 1 2 3\n"),
+            ("open.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"),
+            ("notes.txt", "not a mesh"),
+        ],
+    );
+    let out = out_dir("batch-out");
+    let _ = std::fs::remove_dir_all(&out);
+    let o = shardkit(&[
+        "fracture",
+        src.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--pieces",
+        "6",
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "a failed file fails the run");
+    let v = json_of(&o);
+    assert_eq!(v["ok"], 5);
+    assert_eq!(v["failed"], 2);
+    for f in v["files"].as_array().unwrap() {
+        let input = f["input"].as_str().unwrap();
+        if input.ends_with("broken.obj") || input.ends_with("open.obj") {
+            assert_eq!(f["ok"], false);
+            let e = f["error"].as_str().unwrap();
+            assert!(e.contains(input), "{e}");
+            assert!(e.contains("line 2") || e.contains("closed mesh"), "{e}");
+        } else {
+            assert_eq!(f["ok"], true, "{f}");
+            let glb = f["output"].as_str().unwrap();
+            assert!(glb.ends_with(".glb"));
+            ok(&shardkit(&["validate", glb, "--strict"]));
+        }
+    }
+    // Sub-folders are mirrored.
+    assert!(out.join("sub/m3.glb").is_file());
+    // Plain lines and a summary table without --json.
+    let o = shardkit(&[
+        "fracture",
+        src.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--format",
+        "obj",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("7 files: 5 ok, 2 failed"), "{text}");
+    assert!(
+        text.lines()
+            .any(|l| l.contains("broken.obj") && l.contains("FAILED")),
+        "{text}"
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(
+        err.lines().filter(|l| l.starts_with('[')).count(),
+        7,
+        "{err}"
+    );
+    assert!(out.join("cube.obj").is_file());
+}
+
+#[test]
+fn killing_a_batch_leaves_only_whole_files() {
+    let src = mesh_folder("kill-src", "builtin:bunny", 24, &[]);
+    let out = out_dir("kill-out");
+    let _ = std::fs::remove_dir_all(&out);
+    let args = [
+        "fracture",
+        src.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--pieces",
+        "300",
+        "--colliders",
+        "--jobs",
+        "2",
+    ];
+    let mut child = Command::new(env!("CARGO_BIN_EXE_shardkit"))
+        .args(args)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let glbs = |dir: &std::path::Path| -> Vec<PathBuf> {
+        let mut v = Vec::new();
+        for d in [dir.to_path_buf(), dir.join("sub")] {
+            if let Ok(rd) = std::fs::read_dir(d) {
+                v.extend(
+                    rd.map(|e| e.unwrap().path())
+                        .filter(|p| p.extension().is_some_and(|e| e == "glb")),
+                );
+            }
+        }
+        v
+    };
+    let start = std::time::Instant::now();
+    while glbs(&out).is_empty() && start.elapsed().as_secs() < 120 {
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let written = glbs(&out);
+    assert!(!written.is_empty());
+    eprintln!("killed with {} of 24 outputs written", written.len());
+    for g in &written {
+        let o = shardkit(&["validate", g.to_str().unwrap(), "--strict", "--json"]);
+        ok(&o);
+        assert!(
+            json_of(&o)["objects"].as_array().unwrap().len() >= 300,
+            "{}",
+            g.display()
+        );
+    }
+    // Run again: stale temporaries go, every file is written.
+    let o = shardkit(&args);
+    ok(&o);
+    assert_eq!(glbs(&out).len(), 24);
+    let leftovers: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".shardkit-tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+}
+
+#[test]
+fn batch_over_the_shared_meshes_finishes_with_clear_errors_for_bad_files() {
+    let Some(cube) = shared("cube.obj") else {
+        return;
+    };
+    let src = cube.parent().unwrap();
+    let out = out_dir("shared-batch");
+    let _ = std::fs::remove_dir_all(&out);
+    let o = shardkit(&[
+        "fracture",
+        src.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--pieces",
+        "4",
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "the open and dirty files fail");
+    let v = json_of(&o);
+    let files = v["files"].as_array().unwrap();
+    assert_eq!(files.len(), 17);
+    let clean = [
+        "armadillo",
+        "bunny-large",
+        "bunny-medium",
+        "bunny-reduced",
+        "bunny-small",
+        "cube.obj",
+        "fandisk",
+        "rocker-arm",
+        "sphere",
+        "spot-uv",
+        "torus",
+    ];
+    for f in files {
+        let input = f["input"].as_str().unwrap();
+        if clean.iter().any(|c| input.contains(&format!("/{c}"))) {
+            assert_eq!(f["ok"], true, "{f}");
+            assert!(std::path::Path::new(f["output"].as_str().unwrap()).is_file());
+        } else {
+            assert_eq!(f["ok"], false, "{f}");
+            let e = f["error"].as_str().unwrap();
+            assert!(e.starts_with(input) && e.contains("closed mesh"), "{e}");
+        }
+    }
+}
+
+#[test]
+fn scene_prints_every_step_and_a_reproducible_hash() {
+    let run = |seed: &str| {
+        let o = shardkit(&["scene", "tower", "--steps", "60", "--seed", seed, "--json"]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()
+    };
+    let a = run("5");
+    let steps = a["steps"].as_array().unwrap();
+    assert_eq!(steps.len(), 60);
+    for s in steps {
+        for key in ["physics_ms", "fracture_ms"] {
+            assert!(s[key].as_f64().unwrap() >= 0.0);
+        }
+        assert!(
+            s["bodies"].as_u64().unwrap() >= 13,
+            "floor and 12 crates at least"
+        );
+        assert!(s["triangles"].as_u64().unwrap() > 0);
+    }
+    // The ball is fired at step 30 and the tower breaks.
+    let broke: u64 = steps.iter().map(|s| s["fractures"].as_u64().unwrap()).sum();
+    assert!(broke >= 1, "nothing broke");
+    assert!(steps.last().unwrap()["fragments"].as_u64().unwrap() > 0);
+    assert_eq!(a["hash"], run("5")["hash"], "same seed, same final state");
+    let text = shardkit(&["scene", "glass-pane", "--steps", "20"]);
+    assert!(text.status.success());
+    assert!(String::from_utf8_lossy(&text.stdout).contains("final state"));
+    let bad = shardkit(&["scene", "no-such-scene"]);
+    assert_eq!(bad.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("known: bunny-drop"));
+}

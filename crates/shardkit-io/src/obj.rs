@@ -1,0 +1,590 @@
+//! Wavefront OBJ reading (through `tobj`, with its `.mtl` materials) and writing.
+//!
+//! Reading triangulates polygons, ignores points and lines, and keeps one render vertex
+//! per distinct `v/vt/vn` triple (`tobj`'s `single_index`). Writing puts each piece in
+//! its own `o` block with 1-based global indices and a `usemtl` line wherever the
+//! material changes; it writes a temporary file and renames it into place.
+
+use crate::atomic::write_atomic;
+use crate::error::{ReadError, ReadErrorKind, WriteError};
+use crate::scene::{concat, unique_name, Material, Object, Scene, Texture};
+use shardkit::{Mesh, MeshBuffers, INSIDE_MATERIAL};
+use std::collections::HashSet;
+use std::fs;
+use std::io::Write;
+use std::panic::{self, AssertUnwindSafe};
+use std::path::Path;
+
+/// Reads an OBJ file (and the `.mtl` files it names, where they exist) as a scene.
+///
+/// Consecutive `tobj` models with the same name (an `o`/`g` block that `usemtl` split)
+/// form one object. Objects without faces are skipped; faces before any `o`/`g` line get
+/// `tobj`'s name `unnamed_object`. An object keeps normals (UVs) only if every part of
+/// it has a `vn` (`vt`) on every face corner. A face without a material from a `.mtl`
+/// file gets a plain material named `default`.
+pub fn read_obj(path: &Path) -> Result<Scene, ReadError> {
+    let bytes = fs::read(path).map_err(|e| ReadError::new(path, ReadErrorKind::Open(e)))?;
+    let text = std::str::from_utf8(&bytes).map_err(|e| {
+        let line = 1 + bytes[..e.valid_up_to()]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count();
+        ReadError::new(path, ReadErrorKind::NotText { line })
+    })?;
+    check_face_indices(text).map_err(|kind| ReadError::new(path, kind))?;
+    // `..Default::default()` covers the fields of tobj's optional `merging` and
+    // `reordering` features, should another crate switch them on.
+    #[allow(clippy::needless_update)]
+    let options = tobj::LoadOptions {
+        triangulate: true,
+        single_index: true,
+        ignore_points: true,
+        ignore_lines: true,
+        ..Default::default()
+    };
+    let dir = path.parent().map(Path::to_path_buf);
+    // What `tobj::load_obj` does, on the text already read. `check_face_indices` keeps
+    // out the indices that make tobj 4.0.5 overflow; `catch_unwind` is the backstop.
+    let loaded = panic::catch_unwind(AssertUnwindSafe(|| {
+        tobj::load_obj_buf(&mut text.as_bytes(), &options, |mtl| match &dir {
+            Some(d) => tobj::load_mtl(d.join(mtl)),
+            None => tobj::load_mtl(mtl),
+        })
+    }));
+    let (models, mtl) = match loaded {
+        Ok(Ok(loaded)) => loaded,
+        Ok(Err(e)) => {
+            return Err(ReadError::new(
+                path,
+                ReadErrorKind::Parse {
+                    line: None,
+                    message: format!("not a valid OBJ file: {e}"),
+                },
+            ))
+        }
+        Err(_) => {
+            return Err(ReadError::new(
+                path,
+                ReadErrorKind::Parse {
+                    line: None,
+                    message: "not a valid OBJ file: the OBJ parser failed".into(),
+                },
+            ))
+        }
+    };
+    // A missing or broken .mtl file leaves the faces with the default material.
+    let mut materials: Vec<Material> = mtl
+        .unwrap_or_default()
+        .iter()
+        .map(|m| material_from_mtl(m, dir.as_deref()))
+        .collect();
+    let mut default_material = None;
+    let mut runs: Vec<(String, Vec<Mesh>)> = Vec::new();
+    for (n, model) in models.into_iter().enumerate() {
+        let m = model.mesh;
+        if m.indices.is_empty() {
+            continue;
+        }
+        let name = if model.name.trim().is_empty() {
+            format!("object_{n}")
+        } else {
+            model.name
+        };
+        let material = match m.material_id.filter(|&k| k < materials.len()) {
+            Some(k) => k as u32,
+            None => *default_material.get_or_insert_with(|| {
+                materials.push(Material::plain("default"));
+                materials.len() as u32 - 1
+            }),
+        };
+        let vertices = m.positions.len() / 3;
+        let positions: Vec<[f32; 3]> = m
+            .positions
+            .chunks_exact(3)
+            .map(|c| [c[0], c[1], c[2]])
+            .collect();
+        // `tobj` leaves an attribute short when some face corners lack it: drop it then.
+        let normals = (m.normals.len() == 3 * vertices).then(|| {
+            m.normals
+                .chunks_exact(3)
+                .map(|c| [c[0], c[1], c[2]])
+                .collect()
+        });
+        let uvs = (m.texcoords.len() == 2 * vertices)
+            .then(|| m.texcoords.chunks_exact(2).map(|c| [c[0], c[1]]).collect());
+        let triangles = m.indices.len() / 3;
+        let mesh = Mesh::from_buffers(MeshBuffers {
+            positions,
+            normals,
+            uvs,
+            indices: m.indices,
+            materials: Some(vec![material; triangles]),
+        })
+        .map_err(|error| ReadError::mesh(path, &name, error))?;
+        match runs.last_mut() {
+            Some((last, run)) if *last == name => run.push(mesh),
+            _ => runs.push((name, vec![mesh])),
+        }
+    }
+    if runs.is_empty() {
+        return Err(ReadError::new(path, ReadErrorKind::NoTriangles));
+    }
+    let mut taken = HashSet::new();
+    let objects = runs
+        .into_iter()
+        .map(|(name, run)| {
+            let refs: Vec<&Mesh> = run.iter().collect();
+            let mesh = concat(&refs).map_err(|error| ReadError::mesh(path, &name, error))?;
+            Ok(Object {
+                name: unique_name(&name, &mut taken),
+                mesh,
+            })
+        })
+        .collect::<Result<Vec<_>, ReadError>>()?;
+    Ok(Scene {
+        objects,
+        materials,
+        inside: None,
+    })
+}
+
+/// An MTL material as a [`Material`]: `Kd` and `d` make the base colour; a PNG or JPEG
+/// `map_Kd` that exists beside the file becomes its texture.
+fn material_from_mtl(m: &tobj::Material, dir: Option<&Path>) -> Material {
+    let [r, g, b] = m.diffuse.unwrap_or([0.8, 0.8, 0.8]);
+    let alpha = m.dissolve.unwrap_or(1.0).clamp(0.0, 1.0);
+    let clamp = |c: f32| {
+        if c.is_finite() {
+            c.clamp(0.0, 1.0)
+        } else {
+            0.8
+        }
+    };
+    let texture = m.diffuse_texture.as_ref().and_then(|file| {
+        let p = dir.map_or_else(|| Path::new(file).to_path_buf(), |d| d.join(file));
+        let bytes = fs::read(p).ok()?;
+        crate::gltf_read::sniff_image(&bytes).map(|mime| Texture {
+            bytes,
+            mime_type: mime.to_owned(),
+        })
+    });
+    Material {
+        name: m.name.clone(),
+        base_color: [clamp(r), clamp(g), clamp(b), clamp(alpha)],
+        metallic: 0.0,
+        roughness: 0.8,
+        double_sided: false,
+        base_color_texture: texture,
+    }
+}
+
+/// Checks every face index against the `v`, `vt` and `vn` lines, as `tobj` counts them:
+/// relative (negative) indices against those before the face, 1-based ones against the
+/// whole file. `tobj` 4.0.5 checks these too, but computes `index * 3` unchecked first, so
+/// some huge indices make it overflow or index out of bounds instead of failing cleanly.
+///
+/// Tokens that are not integers are left for `tobj` to report, and so is everything from
+/// the first `v`, `vt` or `vn` line `tobj` cannot parse on (1-based indices are then
+/// checked against what came before it).
+fn check_face_indices(text: &str) -> Result<(), ReadErrorKind> {
+    const WHAT: [&str; 3] = ["vertex", "texture coordinate", "normal"];
+    let mut count = [0usize; 3];
+    // Largest 1-based index of each kind, and its line.
+    let mut largest = [(0u64, 0usize); 3];
+    let floats = |words: std::str::SplitWhitespace<'_>, n: usize| {
+        words.take(n).filter(|w| w.parse::<f32>().is_ok()).count() == n
+    };
+    for (n, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        let kind = match words.next() {
+            Some("v") => 0,
+            Some("vt") => 1,
+            Some("vn") => 2,
+            Some("f") => {
+                for word in words {
+                    for (k, part) in word.split('/').enumerate().take(3) {
+                        let Ok(index) = part.parse::<i64>() else {
+                            continue;
+                        };
+                        if index == 0 || (index < 0 && index.unsigned_abs() > count[k] as u64) {
+                            return Err(ReadErrorKind::BadIndex {
+                                line: n + 1,
+                                what: WHAT[k],
+                                index,
+                                count: count[k],
+                            });
+                        }
+                        if index > 0 && index as u64 > largest[k].0 {
+                            largest[k] = (index as u64, n + 1);
+                        }
+                    }
+                }
+                continue;
+            }
+            _ => continue,
+        };
+        if !floats(words, [3, 2, 3][kind]) {
+            break;
+        }
+        count[kind] += 1;
+    }
+    for k in 0..3 {
+        let (index, line) = largest[k];
+        if index > count[k] as u64 {
+            return Err(ReadErrorKind::BadIndex {
+                line,
+                what: WHAT[k],
+                index: index as i64,
+                count: count[k],
+            });
+        }
+    }
+    Ok(())
+}
+
+/// A name that fits on an `o` or `usemtl` line: whitespace and control characters
+/// become `_`, and an empty name becomes `fallback`.
+fn line_name(name: &str, fallback: &str) -> String {
+    let clean: String = name
+        .trim()
+        .chars()
+        .map(|c| {
+            if c.is_control() || c.is_whitespace() {
+                '_'
+            } else {
+                c
+            }
+        })
+        .collect();
+    if clean.is_empty() {
+        fallback.to_owned()
+    } else {
+        clean
+    }
+}
+
+/// Writes `pieces` to `path` as OBJ: one `o name` block per piece with its `v`, then
+/// `vt` and `vn` if the piece has UVs or normals, and its faces with 1-based indices
+/// global to the file, preceded by `usemtl <name>` (the name of `scene.material(k)`)
+/// wherever the material changes. No `.mtl` file is written.
+///
+/// Missing parent folders are created. The file is written to a temporary file beside
+/// `path`, flushed to disk and renamed over `path`, so a reader never sees half a file.
+pub fn write_obj(path: &Path, pieces: &[(String, &Mesh)], scene: &Scene) -> Result<(), WriteError> {
+    let names: Vec<String> = (0..=scene.materials.len())
+        .map(|k| {
+            let index = if k == scene.materials.len() {
+                INSIDE_MATERIAL
+            } else {
+                k as u32
+            };
+            line_name(&scene.material(index).name, &format!("material_{k}"))
+        })
+        .collect();
+    let material_name = |m: u32| {
+        if m == INSIDE_MATERIAL {
+            names[scene.materials.len()].clone()
+        } else {
+            names
+                .get(m as usize)
+                .cloned()
+                .unwrap_or_else(|| format!("outer_{m}"))
+        }
+    };
+    write_atomic(path, |w| {
+        writeln!(w, "# written by shardkit: {} piece(s)", pieces.len())?;
+        // Next free 1-based index of each kind, global to the file.
+        let (mut v0, mut vt0, mut vn0) = (1u64, 1u64, 1u64);
+        for (index, (name, mesh)) in pieces.iter().enumerate() {
+            writeln!(w, "o {}", line_name(name, &format!("piece_{index}")))?;
+            for p in mesh.positions() {
+                writeln!(w, "v {} {} {}", p[0], p[1], p[2])?;
+            }
+            if let Some(uvs) = mesh.uvs() {
+                for t in uvs {
+                    writeln!(w, "vt {} {}", t[0], t[1])?;
+                }
+            }
+            if let Some(normals) = mesh.normals() {
+                for n in normals {
+                    writeln!(w, "vn {} {} {}", n[0], n[1], n[2])?;
+                }
+            }
+            let (has_uv, has_n) = (mesh.uvs().is_some(), mesh.normals().is_some());
+            let mut current = None;
+            for (tri, &material) in mesh.triangles().iter().zip(mesh.materials()) {
+                if current != Some(material) {
+                    writeln!(w, "usemtl {}", material_name(material))?;
+                    current = Some(material);
+                }
+                w.write_all(b"f")?;
+                for &i in tri {
+                    let i = i as u64;
+                    match (has_uv, has_n) {
+                        (true, true) => write!(w, " {}/{}/{}", v0 + i, vt0 + i, vn0 + i)?,
+                        (true, false) => write!(w, " {}/{}", v0 + i, vt0 + i)?,
+                        (false, true) => write!(w, " {}//{}", v0 + i, vn0 + i)?,
+                        (false, false) => write!(w, " {}", v0 + i)?,
+                    }
+                }
+                w.write_all(b"\n")?;
+            }
+            let n = mesh.vertex_count() as u64;
+            v0 += n;
+            if has_uv {
+                vt0 += n;
+            }
+            if has_n {
+                vn0 += n;
+            }
+        }
+        Ok(())
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::error::ReadErrorKind;
+
+    fn write(path: &Path, pieces: &[(String, &Mesh)]) -> Result<(), WriteError> {
+        let scene = Scene {
+            objects: Vec::new(),
+            materials: vec![Material::plain("outer_0"), Material::plain("outer_1")],
+            inside: None,
+        };
+        write_obj(path, pieces, &scene)
+    }
+
+    fn objects(path: &Path) -> Result<Vec<(String, Mesh)>, ReadError> {
+        Ok(read_obj(path)?
+            .objects
+            .into_iter()
+            .map(|o| (o.name, o.mesh))
+            .collect())
+    }
+
+    /// A fresh, empty directory for one test.
+    fn scratch(test: &str) -> std::path::PathBuf {
+        let dir = std::env::temp_dir().join(format!("shardkit-obj-{}-{test}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).expect("create test dir");
+        dir
+    }
+
+    /// A closed tetrahedron with a UV seam: vertex 4 shares vertex 0's position.
+    fn tetra(with_attributes: bool, materials: Vec<u32>) -> Mesh {
+        let positions = vec![
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 0.0, 1.5],
+            [0.0, 0.0, 0.0],
+        ];
+        let n = 5;
+        Mesh::from_buffers(MeshBuffers {
+            positions,
+            normals: with_attributes.then(|| vec![[0.0, 0.0, 1.0]; n]),
+            uvs: with_attributes
+                .then(|| vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [0.5, 0.25], [0.1, 0.9]]),
+            indices: vec![0, 2, 1, 0, 1, 3, 1, 2, 3, 4, 3, 2],
+            materials: Some(materials),
+        })
+        .expect("valid test mesh")
+    }
+
+    /// The position, UV and normal at every triangle corner, in order.
+    #[allow(clippy::type_complexity)]
+    fn corners(m: &Mesh) -> Vec<([f32; 3], Option<[f32; 2]>, Option<[f32; 3]>)> {
+        m.indices()
+            .iter()
+            .map(|&i| {
+                let i = i as usize;
+                (
+                    m.positions()[i],
+                    m.uvs().map(|t| t[i]),
+                    m.normals().map(|n| n[i]),
+                )
+            })
+            .collect()
+    }
+
+    #[test]
+    fn round_trip_keeps_geometry_attributes_and_names() {
+        let dir = scratch("round-trip");
+        let path = dir.join("pieces.obj");
+        let a = tetra(true, vec![0, 1, INSIDE_MATERIAL, INSIDE_MATERIAL]);
+        let b = tetra(false, vec![0; 4])
+            .map_positions(|p| [p[0] + 0.1, p[1], p[2] * 3.0])
+            .unwrap();
+        write(&path, &[("left".into(), &a), ("right\nside".into(), &b)]).unwrap();
+        let text = fs::read_to_string(&path).unwrap();
+        assert!(text.contains("usemtl outer_1\n") && text.contains("usemtl inside\n"));
+        assert!(text.contains("o right_side\n"));
+        // No temporary left behind.
+        assert_eq!(fs::read_dir(&dir).unwrap().count(), 1);
+
+        let read = objects(&path).unwrap();
+        assert_eq!(read.len(), 2);
+        assert_eq!(read[0].0, "left");
+        assert_eq!(read[1].0, "right_side");
+        let (ra, rb) = (&read[0].1, &read[1].1);
+        assert_eq!(ra.triangle_count(), 4);
+        assert_eq!(rb.triangle_count(), 4);
+        assert!(ra.uvs().is_some() && ra.normals().is_some());
+        assert!(rb.uvs().is_none() && rb.normals().is_none());
+        assert_eq!(corners(ra), corners(&a));
+        assert_eq!(corners(rb), corners(&b));
+        assert_eq!(ra.point_count(), 4);
+
+        // Merged: one mesh; without a .mtl file every face has the default material;
+        // attributes are dropped (b has none).
+        let scene = read_obj(&path).unwrap();
+        assert_eq!(scene.materials.len(), 1);
+        assert_eq!(scene.materials[0].name, "default");
+        let merged = scene.merged().unwrap();
+        assert_eq!(merged.triangle_count(), 8);
+        assert_eq!(merged.materials(), &[0; 8]);
+        assert!(merged.uvs().is_none() && merged.normals().is_none());
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn round_trip_is_exact_for_awkward_floats() {
+        let dir = scratch("floats");
+        let path = dir.join("f.obj");
+        let m = tetra(true, vec![0; 4])
+            .map_positions(|p| [p[0] * 1e-7 + 0.1, p[1] * 3.0e7 - 1.0 / 3.0, -p[2] * 1.1])
+            .unwrap();
+        write(&path, &[("x".into(), &m)]).unwrap();
+        let back = objects(&path).unwrap();
+        assert_eq!(corners(&back[0].1), corners(&m));
+        // Writing again replaces the file.
+        write(&path, &[("y".into(), &m)]).unwrap();
+        assert_eq!(objects(&path).unwrap()[0].0, "y");
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn usemtl_with_an_mtl_file_splits_into_materials() {
+        let dir = scratch("mtl");
+        fs::write(
+            dir.join("m.mtl"),
+            "newmtl red\nKd 1 0 0\nnewmtl blue\nKd 0 0 1\n",
+        )
+        .unwrap();
+        let obj = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\no thing\n\
+                   usemtl red\nf 1 3 2\nf 1 2 4\nusemtl blue\nf 2 3 4\nf 1 4 3\n";
+        let path = dir.join("thing.obj");
+        fs::write(&path, obj).unwrap();
+        let read = objects(&path).unwrap();
+        assert_eq!(read.len(), 1);
+        assert_eq!(read[0].0, "thing");
+        assert_eq!(read[0].1.materials(), &[0, 0, 1, 1]);
+        let scene = read_obj(&path).unwrap();
+        assert_eq!(scene.materials[0].base_color, [1.0, 0.0, 0.0, 1.0]);
+        assert_eq!(scene.merged().unwrap().materials(), &[0, 0, 1, 1]);
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn quads_and_partial_attributes() {
+        let dir = scratch("quads");
+        // A quad (triangulated), and a vt on only some corners: UVs are dropped.
+        let obj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\n\
+                   f 1/1/1 2//1 3//1 4//1\n";
+        let path = dir.join("q.obj");
+        fs::write(&path, obj).unwrap();
+        let read = objects(&path).unwrap();
+        let m = &read[0].1;
+        assert_eq!(m.triangle_count(), 2);
+        assert!(m.uvs().is_none());
+        assert!(m.normals().is_some());
+        assert_eq!(read[0].0, "unnamed_object");
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn malformed_files_are_errors_not_panics() {
+        let dir = scratch("malformed");
+        let cases: &[(&str, &[u8], &str)] = &[
+            (
+                "bad-index.obj",
+                b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99\n",
+                "line 4: face refers to vertex 99, but there are only 3",
+            ),
+            (
+                "zero-index.obj",
+                b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n",
+                "line 4: face index 0",
+            ),
+            ("garbage.obj", b"v banana 1 2\nf 1 2 3\n", "position parse"),
+            (
+                "bad-face.obj",
+                b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 x 3\n",
+                "face parse",
+            ),
+            (
+                "binary.obj",
+                b"v 0 0 0\n\xff\xfe\x00\x01garbage\n\x80\n",
+                "line 2: not UTF-8",
+            ),
+            (
+                "bad-relative.obj",
+                b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/-100 2/-100 3/-100\n",
+                "line 5: face refers to texture coordinate -100, but there are only 1 before it",
+            ),
+            // Made tobj 4.0.5 index out of bounds (3 · index wraps to 2^64 - 2) in release.
+            (
+                "wrapping-normal.obj",
+                b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//-6148914691236517207 2//1 3//1\n",
+                "normal -6148914691236517207",
+            ),
+            (
+                "huge-normal.obj",
+                b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//6148914691236517206 2//1 3//1\n",
+                "normal 6148914691236517206, but there are only 1",
+            ),
+            (
+                "bad-vt.obj",
+                b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/2 2/1 3/1\n",
+                "texture coordinate 2",
+            ),
+            (
+                "nan.obj",
+                b"v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+                "vertex 0 has a NaN",
+            ),
+            ("no-faces.obj", b"v 0 0 0\nv 1 0 0\nl 1 2\n", "no faces"),
+            ("empty.obj", b"", "no faces"),
+        ];
+        for (name, bytes, expect) in cases {
+            let path = dir.join(name);
+            fs::write(&path, bytes).unwrap();
+            let err = objects(&path).expect_err(name);
+            let msg = err.to_string();
+            assert!(msg.contains(name), "{name}: {msg}");
+            assert!(msg.contains(expect), "{name}: {msg}");
+        }
+        let missing = objects(&dir.join("missing.obj")).unwrap_err();
+        assert!(
+            matches!(missing.kind(), ReadErrorKind::Open(_)),
+            "{missing}"
+        );
+        assert!(missing.to_string().contains("missing.obj"));
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn write_errors_leave_nothing_behind() {
+        let dir = scratch("write-error");
+        let m = tetra(false, vec![0; 4]);
+        // A parent that is a file cannot be created as a directory.
+        fs::write(dir.join("file"), "x").unwrap();
+        let path = dir.join("file").join("out.obj");
+        assert!(write(&path, &[("a".into(), &m)]).is_err());
+        assert!(write(Path::new("/"), &[("a".into(), &m)]).is_err());
+        assert_eq!(fs::read_dir(&dir).unwrap().count(), 1);
+        fs::remove_dir_all(&dir).unwrap();
+    }
+}

@@ -1,0 +1,24 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+
+/// A fresh, empty folder for one test, under the target's tmp folder (which
+/// `scripts/test-gltf.sh` validates: every GLB the tests write must pass).
+pub fn scratch(test: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("shardkit-io")
+        .join(test);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("create test dir");
+    dir
+}
+
+/// A fresh, empty folder for deliberately broken files, outside the target folder so
+/// that the glTF validator run of `scripts/test-gltf.sh` does not see them.
+pub fn scratch_bad(test: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("shardkit-io-{}-{test}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("create test dir");
+    dir
+}
