@@ -10,3 +10,4 @@ cargo test --workspace --all-targets --all-features "$@"
 cargo test -p shardkit --no-default-features --lib
 cargo test --workspace --doc --all-features
 ./scripts/test-gltf.sh
+./scripts/test-web.sh

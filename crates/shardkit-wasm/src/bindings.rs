@@ -1,0 +1,382 @@
+//! The functions and classes that JS sees. Each translates types and calls the core (or
+//! `input`, `options`, `packed`); errors become JS `Error`s named by their kind.
+
+use crate::error::BindError;
+use crate::packed::Packed;
+use crate::value::{self, Value};
+use crate::{input, options};
+use wasm_bindgen::prelude::*;
+
+/// A mesh checked once to be a solid (closed, consistently oriented, no degenerate
+/// triangle), to be broken as often as needed without checking it again.
+#[wasm_bindgen(js_name = Solid)]
+pub struct JsSolid {
+    solid: shardkit::Solid,
+}
+
+#[wasm_bindgen(js_class = Solid)]
+impl JsSolid {
+    /// Checks flat buffers (3 floats per position and normal, 2 per UV, 3 indices per
+    /// triangle, one material per triangle; `undefined` for none) and keeps the solid.
+    ///
+    /// Throws `MeshError` for buffers that make no mesh, `InvariantError` for a mesh
+    /// that is not a solid.
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        positions: &[f32],
+        normals: Option<Vec<f32>>,
+        uvs: Option<Vec<f32>>,
+        indices: &[u32],
+        materials: Option<Vec<u32>>,
+    ) -> Result<JsSolid, JsValue> {
+        let mesh = input::mesh(
+            positions,
+            normals.as_deref(),
+            uvs.as_deref(),
+            indices,
+            materials.as_deref(),
+        )?;
+        Ok(JsSolid {
+            solid: shardkit::Solid::new(mesh).map_err(BindError::from)?,
+        })
+    }
+
+    /// Breaks the solid by `options` (see the npm package's `FractureOptions`).
+    ///
+    /// Throws `OptionsError` for bad options, `FractureError` when the core fails.
+    pub fn fracture(&self, options: &JsValue) -> Result<PackedMeshes, JsValue> {
+        Ok(fracture_solid(&self.solid, &value::from_js(options)?)?)
+    }
+
+    /// The solid's mesh, packed (one mesh).
+    pub fn mesh(&self) -> Result<PackedMeshes, JsValue> {
+        Ok(PackedMeshes::new(Packed::from_mesh(self.solid.mesh())?))
+    }
+
+    /// How many render vertices the mesh has.
+    #[wasm_bindgen(getter, js_name = vertexCount)]
+    pub fn vertex_count(&self) -> usize {
+        self.solid.mesh().vertex_count()
+    }
+
+    /// How many triangles the mesh has.
+    #[wasm_bindgen(getter, js_name = triangleCount)]
+    pub fn triangle_count(&self) -> usize {
+        self.solid.mesh().triangle_count()
+    }
+}
+
+/// Breaks `solid` by the options in `options`.
+pub(crate) fn fracture_solid(
+    solid: &shardkit::Solid,
+    options: &Value,
+) -> Result<PackedMeshes, BindError> {
+    let method = options::method(options, solid.mesh())?;
+    let fragments = shardkit::fracture(solid, &method)?;
+    Ok(PackedMeshes::new(Packed::from_fragments(&fragments)?))
+}
+
+/// Checks the buffers and breaks them by `options` in one call: `new Solid(…)` then
+/// `fracture(options)`.
+#[wasm_bindgen]
+pub fn fracture(
+    positions: &[f32],
+    normals: Option<Vec<f32>>,
+    uvs: Option<Vec<f32>>,
+    indices: &[u32],
+    materials: Option<Vec<u32>>,
+    options: &JsValue,
+) -> Result<PackedMeshes, JsValue> {
+    JsSolid::new(positions, normals, uvs, indices, materials)?.fracture(options)
+}
+
+/// Throws `InvariantError` (the core's `check_closed` message) unless the mesh is closed
+/// and consistently oriented: every edge between distinct positions used exactly twice,
+/// once in each direction. Throws `MeshError` for buffers that make no mesh.
+#[wasm_bindgen(js_name = checkClosed)]
+pub fn check_closed(positions: &[f32], indices: &[u32]) -> Result<(), JsValue> {
+    let mesh = input::mesh(positions, None, None, indices, None)?;
+    shardkit::check_closed(&mesh).map_err(BindError::from)?;
+    Ok(())
+}
+
+/// Every kind of problem of a mesh at once (the core's `inspect`). Throws `MeshError` for
+/// buffers that make no mesh.
+#[wasm_bindgen]
+pub fn inspect(positions: &[f32], indices: &[u32]) -> Result<MeshReport, JsValue> {
+    let mesh = input::mesh(positions, None, None, indices, None)?;
+    Ok(MeshReport::from(shardkit::inspect(&mesh)))
+}
+
+/// A built-in mesh (one of `builtinNames()`), packed; with normals and UVs, about one unit
+/// across. Throws `OptionsError` for an unknown name.
+#[wasm_bindgen]
+pub fn builtin(name: &str) -> Result<PackedMeshes, JsValue> {
+    Ok(builtin_mesh(name)?)
+}
+
+pub(crate) fn builtin_mesh(name: &str) -> Result<PackedMeshes, BindError> {
+    let mesh = shardkit::builtin::builtin(name).ok_or_else(|| {
+        BindError::options(format!(
+            "unknown built-in mesh \"{name}\" (known: {})",
+            shardkit::builtin::BUILTIN_NAMES.join(", ")
+        ))
+    })?;
+    Ok(PackedMeshes::new(Packed::from_mesh(&mesh)?))
+}
+
+/// The names `builtin` knows.
+#[wasm_bindgen(js_name = builtinNames)]
+pub fn builtin_names() -> Vec<String> {
+    shardkit::builtin::BUILTIN_NAMES
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
+}
+
+/// The material of inside (cap) triangles in the packed groups: `0xFFFFFFFF`.
+#[wasm_bindgen(js_name = insideMaterial)]
+pub fn inside_material() -> u32 {
+    shardkit::INSIDE_MATERIAL
+}
+
+/// The most fragments one call may ask for.
+#[wasm_bindgen(js_name = maxFragments)]
+pub fn max_fragments() -> usize {
+    options::MAX_FRAGMENTS
+}
+
+/// Meshes packed in shared flat buffers with per-mesh offsets (see the npm package's
+/// `PackedMeshes` type). Each `take*` method moves its buffer out to JS (one copy for
+/// all meshes together) and leaves an empty one behind.
+#[wasm_bindgen]
+pub struct PackedMeshes {
+    packed: Packed,
+    count: usize,
+}
+
+impl PackedMeshes {
+    pub(crate) fn new(packed: Packed) -> PackedMeshes {
+        let count = packed.count();
+        PackedMeshes { packed, count }
+    }
+
+    /// The packed buffers.
+    pub fn packed(&self) -> &Packed {
+        &self.packed
+    }
+}
+
+#[wasm_bindgen]
+impl PackedMeshes {
+    /// How many meshes are packed.
+    #[wasm_bindgen(getter)]
+    pub fn count(&self) -> usize {
+        self.count
+    }
+
+    /// Whether every mesh has normals.
+    #[wasm_bindgen(getter, js_name = hasNormals)]
+    pub fn has_normals(&self) -> bool {
+        self.packed.has_normals
+    }
+
+    /// Whether every mesh has UVs.
+    #[wasm_bindgen(getter, js_name = hasUvs)]
+    pub fn has_uvs(&self) -> bool {
+        self.packed.has_uvs
+    }
+
+    /// Positions, 3 floats per vertex, every mesh's in turn.
+    #[wasm_bindgen(js_name = takePositions)]
+    pub fn take_positions(&mut self) -> Vec<f32> {
+        std::mem::take(&mut self.packed.positions)
+    }
+
+    /// Normals, 3 floats per vertex; empty unless `hasNormals`.
+    #[wasm_bindgen(js_name = takeNormals)]
+    pub fn take_normals(&mut self) -> Vec<f32> {
+        std::mem::take(&mut self.packed.normals)
+    }
+
+    /// UVs, 2 floats per vertex; empty unless `hasUvs`.
+    #[wasm_bindgen(js_name = takeUvs)]
+    pub fn take_uvs(&mut self) -> Vec<f32> {
+        std::mem::take(&mut self.packed.uvs)
+    }
+
+    /// Triangle indices, local to each mesh's vertices, ordered by material.
+    #[wasm_bindgen(js_name = takeIndices)]
+    pub fn take_indices(&mut self) -> Vec<u32> {
+        std::mem::take(&mut self.packed.indices)
+    }
+
+    /// Draw groups as (first index, index count, material) triples.
+    #[wasm_bindgen(js_name = takeGroups)]
+    pub fn take_groups(&mut self) -> Vec<u32> {
+        std::mem::take(&mut self.packed.groups)
+    }
+
+    /// First vertex of each mesh, and the total at the end (`count + 1` entries).
+    #[wasm_bindgen(js_name = takeVertexOffsets)]
+    pub fn take_vertex_offsets(&mut self) -> Vec<u32> {
+        std::mem::take(&mut self.packed.vertex_offsets)
+    }
+
+    /// First index of each mesh, and the total at the end.
+    #[wasm_bindgen(js_name = takeIndexOffsets)]
+    pub fn take_index_offsets(&mut self) -> Vec<u32> {
+        std::mem::take(&mut self.packed.index_offsets)
+    }
+
+    /// First group of each mesh, and the total at the end.
+    #[wasm_bindgen(js_name = takeGroupOffsets)]
+    pub fn take_group_offsets(&mut self) -> Vec<u32> {
+        std::mem::take(&mut self.packed.group_offsets)
+    }
+
+    /// Signed volume of each mesh.
+    #[wasm_bindgen(js_name = takeVolumes)]
+    pub fn take_volumes(&mut self) -> Vec<f64> {
+        std::mem::take(&mut self.packed.volumes)
+    }
+
+    /// Centre of mass of each mesh, 3 per mesh.
+    #[wasm_bindgen(js_name = takeCentroids)]
+    pub fn take_centroids(&mut self) -> Vec<f64> {
+        std::mem::take(&mut self.packed.centroids)
+    }
+
+    /// Inertia tensor about the centroid for unit density, 9 per mesh, row-major.
+    #[wasm_bindgen(js_name = takeInertia)]
+    pub fn take_inertia(&mut self) -> Vec<f64> {
+        std::mem::take(&mut self.packed.inertia)
+    }
+
+    /// Fragment id of each mesh.
+    #[wasm_bindgen(js_name = takeIds)]
+    pub fn take_ids(&mut self) -> Vec<u64> {
+        std::mem::take(&mut self.packed.ids)
+    }
+
+    /// Parent fragment id of each mesh.
+    #[wasm_bindgen(js_name = takeParents)]
+    pub fn take_parents(&mut self) -> Vec<u64> {
+        std::mem::take(&mut self.packed.parents)
+    }
+
+    /// Depth of each mesh: 0 for an unbroken mesh, 1 for a first fracture's fragments.
+    #[wasm_bindgen(js_name = takeDepths)]
+    pub fn take_depths(&mut self) -> Vec<u32> {
+        std::mem::take(&mut self.packed.depths)
+    }
+}
+
+/// What `inspect` found (the core's `MeshReport`).
+#[wasm_bindgen]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MeshReport {
+    /// Render vertices.
+    pub vertices: usize,
+    /// Distinct positions.
+    pub points: usize,
+    /// Triangles.
+    pub triangles: usize,
+    /// Edges with a triangle on one side only.
+    #[wasm_bindgen(js_name = boundaryEdges)]
+    pub boundary_edges: usize,
+    /// Edges shared by more than two triangles.
+    #[wasm_bindgen(js_name = nonManifoldEdges)]
+    pub non_manifold_edges: usize,
+    /// Edges used twice in the same direction.
+    #[wasm_bindgen(js_name = inconsistentEdges)]
+    pub inconsistent_edges: usize,
+    /// Zero-area triangles.
+    #[wasm_bindgen(js_name = degenerateTriangles)]
+    pub degenerate_triangles: usize,
+    /// Connected components.
+    pub components: usize,
+    /// Pairs of triangles that pass through each other (counted up to 1,000).
+    #[wasm_bindgen(js_name = selfIntersections)]
+    pub self_intersections: usize,
+    /// Signed volume (meaningful when closed and oriented).
+    pub volume: f64,
+    /// No boundary and no non-manifold edge.
+    pub closed: bool,
+    /// No edge used twice in one direction, and positive volume when closed.
+    pub oriented: bool,
+}
+
+impl From<shardkit::MeshReport> for MeshReport {
+    fn from(r: shardkit::MeshReport) -> MeshReport {
+        MeshReport {
+            vertices: r.vertices,
+            points: r.points,
+            triangles: r.triangles,
+            boundary_edges: r.boundary_edges,
+            non_manifold_edges: r.non_manifold_edges,
+            inconsistent_edges: r.inconsistent_edges,
+            degenerate_triangles: r.degenerate_triangles,
+            components: r.components,
+            self_intersections: r.self_intersections,
+            volume: r.volume,
+            closed: r.closed,
+            oriented: r.oriented,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::error::ErrorKind;
+
+    #[test]
+    fn every_builtin_fractures_into_closed_fragments() {
+        for name in builtin_names() {
+            let mesh = shardkit::builtin::builtin(&name).unwrap();
+            let solid = shardkit::Solid::new(mesh).unwrap();
+            let options = Value::Map(vec![
+                ("fractureMethod".into(), Value::String("planar".into())),
+                ("fragmentCount".into(), Value::Number(5.0)),
+            ]);
+            let out = fracture_solid(&solid, &options).unwrap();
+            let p = out.packed();
+            assert!(out.count() >= 5, "{name}: {}", out.count());
+            for i in 0..out.count() {
+                let (v0, v1) = (
+                    p.vertex_offsets[i] as usize,
+                    p.vertex_offsets[i + 1] as usize,
+                );
+                let (i0, i1) = (p.index_offsets[i] as usize, p.index_offsets[i + 1] as usize);
+                let m = input::mesh(
+                    &p.positions[3 * v0..3 * v1],
+                    None,
+                    None,
+                    &p.indices[i0..i1],
+                    None,
+                )
+                .unwrap();
+                shardkit::check_closed(&m).unwrap_or_else(|e| panic!("{name} {i}: {e}"));
+            }
+        }
+    }
+
+    #[test]
+    fn unknown_builtin_is_an_options_error() {
+        let e = builtin_mesh("teapot").err().unwrap();
+        assert_eq!(e.kind, ErrorKind::Options);
+        assert!(e.message.contains("\"teapot\"") && e.message.contains("bunny"));
+        assert_eq!(builtin_mesh("bunny").unwrap().count(), 1);
+    }
+
+    #[test]
+    fn take_moves_the_buffer_out_once() {
+        let mut b = builtin_mesh("cube").unwrap();
+        let n = b.packed().positions.len();
+        assert!(n > 0);
+        assert_eq!(b.take_positions().len(), n);
+        assert!(b.take_positions().is_empty());
+        assert_eq!(b.count(), 1);
+    }
+}

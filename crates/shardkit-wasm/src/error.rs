@@ -1,0 +1,93 @@
+//! The one error type of the bindings: a kind (which becomes the JS error's `name`) and the
+//! message of the Rust error it came from.
+
+use std::fmt;
+
+/// What kind of input was wrong; the JS exception's `name` is [`ErrorKind::name`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ErrorKind {
+    /// The buffers do not make a mesh ([`shardkit::MeshError`], or a typed array whose
+    /// length is not a multiple of its item size).
+    Mesh,
+    /// The mesh is not a solid: open, non-manifold, inconsistently oriented or with a
+    /// degenerate triangle ([`shardkit::InvariantError`]).
+    Invariant,
+    /// The fracture failed ([`shardkit::FractureError`]).
+    Fracture,
+    /// An option is unknown, of the wrong type or out of range; or a built-in mesh name is
+    /// unknown.
+    Options,
+}
+
+impl ErrorKind {
+    /// The JS error's `name`: `MeshError`, `InvariantError`, `FractureError` or
+    /// `OptionsError`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ErrorKind::Mesh => "MeshError",
+            ErrorKind::Invariant => "InvariantError",
+            ErrorKind::Fracture => "FractureError",
+            ErrorKind::Options => "OptionsError",
+        }
+    }
+}
+
+/// An error of the bindings, carrying the message of the Rust error it came from.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct BindError {
+    /// What kind of input was wrong.
+    pub kind: ErrorKind,
+    /// The message: the core error's `Display`, or the binding's own for typed arrays and
+    /// options.
+    pub message: String,
+}
+
+impl BindError {
+    /// An error of `kind` with `message`.
+    pub fn new(kind: ErrorKind, message: impl Into<String>) -> BindError {
+        BindError {
+            kind,
+            message: message.into(),
+        }
+    }
+
+    /// An [`ErrorKind::Options`] error.
+    pub fn options(message: impl Into<String>) -> BindError {
+        BindError::new(ErrorKind::Options, message)
+    }
+}
+
+impl fmt::Display for BindError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for BindError {}
+
+impl From<shardkit::MeshError> for BindError {
+    fn from(e: shardkit::MeshError) -> BindError {
+        BindError::new(ErrorKind::Mesh, e.to_string())
+    }
+}
+
+impl From<shardkit::InvariantError> for BindError {
+    fn from(e: shardkit::InvariantError) -> BindError {
+        BindError::new(ErrorKind::Invariant, e.to_string())
+    }
+}
+
+impl From<shardkit::FractureError> for BindError {
+    fn from(e: shardkit::FractureError) -> BindError {
+        BindError::new(ErrorKind::Fracture, e.to_string())
+    }
+}
+
+impl From<BindError> for wasm_bindgen::JsValue {
+    /// A JS `Error` whose `name` is the kind's and whose `message` is the Rust error's.
+    fn from(e: BindError) -> wasm_bindgen::JsValue {
+        let js = js_sys::Error::new(&e.message);
+        js.set_name(e.kind.name());
+        js.into()
+    }
+}

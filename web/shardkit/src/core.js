@@ -1,0 +1,232 @@
+// The fracture layer without three.js: flat typed arrays in, packed typed arrays out.
+// Every check that could make the wasm trap is made first (here or in Rust), so that bad
+// input throws a ShardkitError and the module keeps working.
+import '#load-wasm';
+import * as wasm from '../wasm/shardkit_wasm.js';
+import { INSIDE_MATERIAL, ShardkitError, toShardkitError } from './errors.js';
+import { rawOptions } from './options.js';
+
+export { INSIDE_MATERIAL, ERROR_NAMES, ShardkitError } from './errors.js';
+export { rawOptions } from './options.js';
+
+if (wasm.insideMaterial() !== INSIDE_MATERIAL) {
+  throw new Error('shardkit: the wasm does not match this package (inside material)');
+}
+
+/** The most fragments one call may ask for. */
+export const MAX_FRAGMENTS = wasm.maxFragments();
+
+/** The names `builtin` knows. */
+export const BUILTIN_NAMES = Object.freeze(wasm.builtinNames());
+
+function call(f) {
+  try {
+    return f();
+  } catch (e) {
+    throw toShardkitError(e);
+  }
+}
+
+function meshError(message) {
+  return new ShardkitError('MeshError', message);
+}
+
+function floats(value, name, required) {
+  if (value === undefined || value === null) {
+    if (required) throw meshError(`${name} is missing`);
+    return undefined;
+  }
+  if (value instanceof Float32Array) return value;
+  if (Array.isArray(value) || (ArrayBuffer.isView(value) && !(value instanceof DataView))) {
+    if (value instanceof BigInt64Array || value instanceof BigUint64Array) {
+      throw meshError(`${name} must hold numbers, not BigInts`);
+    }
+    return Float32Array.from(value);
+  }
+  throw meshError(`${name} must be a Float32Array or an array of numbers`);
+}
+
+function integers(value, name, required) {
+  if (value === undefined || value === null) {
+    if (required) throw meshError(`${name} is missing`);
+    return undefined;
+  }
+  if (value instanceof Uint32Array) return value;
+  if (value instanceof Uint16Array || value instanceof Uint8Array) return Uint32Array.from(value);
+  if (Array.isArray(value) || (ArrayBuffer.isView(value) && !(value instanceof DataView))) {
+    const out = new Uint32Array(value.length);
+    for (let i = 0; i < value.length; i++) {
+      const x = value[i];
+      if (typeof x !== 'number' || !Number.isInteger(x) || x < 0 || x > 0xffffffff) {
+        throw meshError(`${name}[${i}] is ${String(x)}, not an integer from 0 to 4294967295`);
+      }
+      out[i] = x;
+    }
+    return out;
+  }
+  throw meshError(`${name} must be a Uint32Array or an array of integers`);
+}
+
+/** Checks the types of a MeshArrays object; the lengths and values are checked in Rust. */
+function meshArrays(mesh) {
+  if (mesh === null || typeof mesh !== 'object') throw meshError('the mesh must be an object of typed arrays');
+  return {
+    positions: floats(mesh.positions, 'positions', true),
+    normals: floats(mesh.normals, 'normals', false),
+    uvs: floats(mesh.uvs, 'uvs', false),
+    indices: integers(mesh.indices, 'indices', true),
+    materials: integers(mesh.materials, 'materials', false),
+  };
+}
+
+/** Moves every buffer of a wasm PackedMeshes into a plain object and frees it. */
+function unpack(p) {
+  try {
+    return {
+      count: p.count,
+      positions: p.takePositions(),
+      normals: p.hasNormals ? p.takeNormals() : null,
+      uvs: p.hasUvs ? p.takeUvs() : null,
+      indices: p.takeIndices(),
+      groups: p.takeGroups(),
+      vertexOffsets: p.takeVertexOffsets(),
+      indexOffsets: p.takeIndexOffsets(),
+      groupOffsets: p.takeGroupOffsets(),
+      volumes: p.takeVolumes(),
+      centroids: p.takeCentroids(),
+      inertia: p.takeInertia(),
+      ids: p.takeIds(),
+      parents: p.takeParents(),
+      depths: p.takeDepths(),
+    };
+  } finally {
+    p.free();
+  }
+}
+
+/** The buffers of a packed result, for a worker's transfer list. */
+export function transferables(packed) {
+  const out = [];
+  for (const v of Object.values(packed)) {
+    if (ArrayBuffer.isView(v) && !out.includes(v.buffer)) out.push(v.buffer);
+  }
+  return out;
+}
+
+/**
+ * A mesh checked once to be a solid (closed, consistently oriented, no degenerate
+ * triangle), then broken as often as needed. Call `dispose()` to free its wasm memory.
+ */
+export class Solid {
+  #inner;
+
+  constructor(mesh) {
+    const a = meshArrays(mesh);
+    this.#inner = call(() => new wasm.Solid(a.positions, a.normals, a.uvs, a.indices, a.materials));
+  }
+
+  #solid() {
+    if (!this.#inner) throw new Error('shardkit: this Solid was disposed');
+    return this.#inner;
+  }
+
+  get vertexCount() {
+    return this.#solid().vertexCount;
+  }
+
+  get triangleCount() {
+    return this.#solid().triangleCount;
+  }
+
+  /** Breaks the solid: fragments packed in shared buffers (see PackedMeshes). */
+  fracture(options) {
+    const raw = rawOptions(options);
+    return unpack(call(() => this.#solid().fracture(raw)));
+  }
+
+  dispose() {
+    this.#inner?.free();
+    this.#inner = undefined;
+  }
+}
+
+/** Checks and breaks a mesh in one call. */
+export function fractureArrays(mesh, options) {
+  const solid = new Solid(mesh);
+  try {
+    return solid.fracture(options);
+  } finally {
+    solid.dispose();
+  }
+}
+
+/**
+ * Throws an InvariantError (the core's `check_closed` message) unless the mesh is closed
+ * and consistently oriented, judged on distinct positions (so UV seams are not holes).
+ */
+export function checkClosedArrays(mesh) {
+  const positions = floats(mesh?.positions, 'positions', true);
+  const indices = integers(mesh?.indices, 'indices', true);
+  call(() => wasm.checkClosed(positions, indices));
+}
+
+/** Counts every kind of problem of a mesh at once (the core's `inspect`). */
+export function inspectArrays(mesh) {
+  const positions = floats(mesh?.positions, 'positions', true);
+  const indices = integers(mesh?.indices, 'indices', true);
+  const r = call(() => wasm.inspect(positions, indices));
+  try {
+    return {
+      vertices: r.vertices,
+      points: r.points,
+      triangles: r.triangles,
+      boundaryEdges: r.boundaryEdges,
+      nonManifoldEdges: r.nonManifoldEdges,
+      inconsistentEdges: r.inconsistentEdges,
+      degenerateTriangles: r.degenerateTriangles,
+      components: r.components,
+      selfIntersections: r.selfIntersections,
+      volume: r.volume,
+      closed: r.closed,
+      oriented: r.oriented,
+    };
+  } finally {
+    r.free();
+  }
+}
+
+/** A built-in mesh (one of BUILTIN_NAMES), packed as one mesh with normals and UVs. */
+export function builtinPacked(name) {
+  if (typeof name !== 'string') throw new ShardkitError('OptionsError', 'the built-in name must be a string');
+  return unpack(call(() => wasm.builtin(name)));
+}
+
+/** Mesh `i` of a packed result as MeshArrays (views into the shared buffers, no copy). */
+export function meshOf(packed, i) {
+  const v0 = packed.vertexOffsets[i];
+  const v1 = packed.vertexOffsets[i + 1];
+  return {
+    positions: packed.positions.subarray(3 * v0, 3 * v1),
+    normals: packed.normals ? packed.normals.subarray(3 * v0, 3 * v1) : undefined,
+    uvs: packed.uvs ? packed.uvs.subarray(2 * v0, 2 * v1) : undefined,
+    indices: packed.indices.subarray(packed.indexOffsets[i], packed.indexOffsets[i + 1]),
+  };
+}
+
+/**
+ * Breaks the built-in bunny (planar and Voronoi, 16 pieces each) and throws the result
+ * away, so that the engine has compiled the hot wasm code with its optimising tier
+ * before the first real fracture, which otherwise runs several times slower. Call it
+ * once at load (in the worker, it costs this thread nothing). Returns its time in ms.
+ */
+export function warmUp() {
+  const start = performance.now();
+  const b = builtinPacked('bunny');
+  const solid = new Solid({ positions: b.positions, indices: b.indices });
+  try {
+    for (const fractureMethod of ['planar', 'voronoi']) solid.fracture({ fractureMethod, fragmentCount: 16, seed: 1 });
+  } finally {
+    solid.dispose();
+  }
+  return performance.now() - start;
+}

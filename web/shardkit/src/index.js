@@ -1,0 +1,110 @@
+// shardkit for three.js: fracture BufferGeometries into closed fragments with outside and
+// inside draw groups, on this thread or in a worker.
+import {
+  BUILTIN_NAMES,
+  MAX_FRAGMENTS,
+  Solid,
+  builtinPacked,
+  checkClosedArrays,
+  inspectArrays,
+} from './core.js';
+import { geometryToArrays, insideIndexOf, packedToGeometries } from './geometry.js';
+
+export { INSIDE_MATERIAL, ERROR_NAMES, ShardkitError } from './errors.js';
+export {
+  BUILTIN_NAMES,
+  MAX_FRAGMENTS,
+  Solid,
+  builtinPacked,
+  checkClosedArrays,
+  fractureArrays,
+  inspectArrays,
+  meshOf,
+  rawOptions,
+  transferables,
+  warmUp,
+} from './core.js';
+export { geometryToArrays, packedToGeometries, defaultInsideMaterialIndex } from './geometry.js';
+export { ShardkitWorker, WorkerSolid, fractureInWorker } from './worker-client.js';
+
+function arraysOf(mesh) {
+  return mesh?.isBufferGeometry ? geometryToArrays(mesh) : mesh;
+}
+
+/**
+ * A geometry checked once to be a solid, to be broken as often as needed (the check is a
+ * pass over every edge: do it at load, not in the frame that breaks it).
+ */
+export class PreparedGeometry {
+  #solid;
+  #geometry;
+
+  constructor(geometry) {
+    this.#solid = new Solid(geometryToArrays(geometry));
+    this.#geometry = geometry;
+  }
+
+  get vertexCount() {
+    return this.#solid.vertexCount;
+  }
+
+  get triangleCount() {
+    return this.#solid.triangleCount;
+  }
+
+  /** Fragment geometries, as `fracture` gives them. */
+  fracture(options) {
+    const inside = insideIndexOf(options, this.#geometry);
+    return packedToGeometries(this.#solid.fracture(options), inside);
+  }
+
+  dispose() {
+    this.#solid.dispose();
+  }
+}
+
+/** Checks a geometry once, to break it again and again. */
+export function prepare(geometry) {
+  return new PreparedGeometry(geometry);
+}
+
+/**
+ * Breaks a closed BufferGeometry into fragment BufferGeometries. Each has the outside
+ * faces in the input's material groups (index 0 for a geometry without groups) and the
+ * inside faces in the group `options.insideMaterialIndex` (default: one more than the
+ * largest input material, so 1), and `userData.shardkit` = { id, parent, depth, volume,
+ * centroid, inertia }.
+ */
+export function fracture(geometry, options) {
+  const prepared = prepare(geometry);
+  try {
+    return prepared.fracture(options);
+  } finally {
+    prepared.dispose();
+  }
+}
+
+/** Throws an InvariantError unless the geometry (or MeshArrays) is closed and oriented. */
+export function checkClosed(mesh) {
+  checkClosedArrays(arraysOf(mesh));
+}
+
+/** Counts every kind of problem of a geometry (or MeshArrays) at once. */
+export function inspect(mesh) {
+  return inspectArrays(arraysOf(mesh));
+}
+
+/** A built-in mesh as a BufferGeometry (with normals and UVs, about one unit across). */
+export function builtin(name) {
+  const [g] = packedToGeometries(builtinPacked(name), 1);
+  g.name = name;
+  return g;
+}
+
+/** The fragment info of a geometry made by `fracture`, or undefined. */
+export function fragmentInfo(geometry) {
+  return geometry?.userData?.shardkit;
+}
+
+export const builtinNames = BUILTIN_NAMES;
+export const maxFragments = MAX_FRAGMENTS;

@@ -1,0 +1,23 @@
+// Options as plain data, for the wasm and for a worker. Loads no wasm.
+import { ShardkitError } from './errors.js';
+
+/**
+ * A plain-data copy of fracture options without the JS-only `insideMaterialIndex`
+ * (three.js vectors become { x, y, z }); undefined for none. Copying here runs getters
+ * and refuses functions and proxies in JS, so that Rust only ever reads plain values.
+ */
+export function rawOptions(options) {
+  if (options === undefined || options === null) return undefined;
+  if (typeof options !== 'object' || Array.isArray(options)) {
+    throw new ShardkitError('OptionsError', `options must be an object, not ${Array.isArray(options) ? 'an array' : typeof options}`);
+  }
+  const { insideMaterialIndex: _, ...rest } = options;
+  try {
+    return structuredClone(rest);
+  } catch (e) {
+    throw new ShardkitError(
+      'OptionsError',
+      `options may hold only numbers, booleans, strings, arrays and objects (${e.message})`,
+    );
+  }
+}
