@@ -225,11 +225,15 @@ fn near(x: [f32; 3], p: [f32; 3]) -> bool {
 /// Whether `x` is within `ulps` ulps of `p` in every coordinate.
 #[inline]
 fn near_within(x: [f32; 3], p: [f32; 3], ulps: f32) -> bool {
-    let m = p
-        .iter()
-        .chain(&x)
-        .fold(0f32, |m, c| m.max(c.abs()))
-        .max(f32::MIN_POSITIVE);
+    // A compare and select, not `f32::max`: that one is a library call (`fmaxf`) on
+    // wasm32, 2.5% of a fracture there. The coordinates are finite, so NaN needs no care.
+    let mut m = f32::MIN_POSITIVE;
+    for c in p.iter().chain(&x) {
+        let a = c.abs();
+        if a > m {
+            m = a;
+        }
+    }
     // The ulp at m: 2^exponent(m) · 2^-23.
     let ulp = f32::from_bits(m.to_bits() & 0x7f80_0000) * f32::EPSILON;
     (0..3).all(|k| (x[k] - p[k]).abs() <= ulps * ulp)

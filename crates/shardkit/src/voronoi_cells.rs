@@ -324,7 +324,8 @@ fn build_all(ctx: &Ctx, inside: &[u32], threads: usize) -> Result<Vec<VoronoiCel
 }
 
 fn check_count(count: usize) -> Result<(), VoronoiError> {
-    if count > MAX_SITES {
+    // Site ids are u32; on 32-bit targets every count fits.
+    if u32::try_from(count).is_err() {
         Err(VoronoiError::TooManySites {
             count,
             max: MAX_SITES,
