@@ -625,3 +625,58 @@ fn scene_prints_every_step_and_a_reproducible_hash() {
     assert_eq!(bad.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("known: bunny-drop"));
 }
+
+#[test]
+fn fragments_made_by_the_cli_swap_in_for_the_object_in_the_world() {
+    use shardkit_rapier::{Breakage, DestructionWorld, Material, Motion, WorldOptions};
+    let glb = out_dir("prefractured").join("cube.glb");
+    let o = shardkit(&[
+        "fracture",
+        "builtin:cube",
+        "--pieces",
+        "12",
+        "--seed",
+        "3",
+        "-o",
+        glb.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let scene = shardkit_io::read_scene(&glb).unwrap();
+    let meshes: Vec<shardkit::Mesh> = scene.objects.into_iter().map(|o| o.mesh).collect();
+    assert!(meshes.len() >= 12);
+    let count = meshes.len();
+    let mut w = DestructionWorld::new(WorldOptions::default()).unwrap();
+    w.add_static_box([0.0, -0.5, 0.0], [10.0, 0.5, 10.0])
+        .unwrap();
+    let material = Material {
+        density: 500.0,
+        breakage: Breakage::prefractured(meshes).unwrap(),
+        ..Default::default()
+    };
+    let cube = shardkit::Solid::new(shardkit::builtin::cube(1.0)).unwrap();
+    let id = w
+        .add_destructible(
+            cube,
+            [0.0, 0.5, 0.0],
+            [0.0, 0.0, 0.0, 1.0],
+            Motion::Dynamic,
+            material,
+        )
+        .unwrap();
+    w.break_at(id, [0.0, 1.0, 0.0], [0.0, -5.0, 0.0]).unwrap();
+    let r = w.step();
+    assert_eq!(r.fractures.len(), 1);
+    let f = &r.fractures[0];
+    assert_eq!(
+        f.fragments.len() + f.tiny,
+        count,
+        "one body per file fragment"
+    );
+    // The file's fragments fill the cube: the mass is the same before and after.
+    assert!((f.mass_before - 500.0).abs() < 1e-6 * 500.0);
+    assert!((f.mass_after + f.culled_mass - f.mass_before).abs() < 1e-5 * f.mass_before);
+    for _ in 0..60 {
+        w.step();
+    }
+    assert!(w.objects().all(|o| o.pose.0.iter().all(|x| x.is_finite())));
+}

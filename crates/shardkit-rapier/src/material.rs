@@ -1,6 +1,9 @@
 //! What a destructible object is made of, and how it breaks.
 
-use shardkit::{BreakPolicy, DecompositionOptions, Fragment, GlassPattern};
+use shardkit::{
+    mass_properties, BreakPolicy, DecompositionOptions, Fragment, GlassPattern, InvariantError,
+    Mesh, Solid, ROOT_ID,
+};
 use std::sync::Arc;
 
 /// How an object breaks at an impact (thesis 3.4, 4 and 2.1).
@@ -33,6 +36,29 @@ pub enum Breakage {
     },
     /// Swap to fragments made ahead of time (thesis 2.1), given in the object's frame.
     Prefractured(Arc<Vec<Fragment>>),
+}
+
+impl Breakage {
+    /// A swap to `meshes`, fragments made ahead of time (by `shardkit fracture`, read back
+    /// with `shardkit-io`) in the object's frame: each becomes a fragment of depth 1 whose
+    /// id is its index plus one.
+    ///
+    /// # Errors
+    /// The first mesh that is not a valid solid, with its index.
+    pub fn prefractured(meshes: Vec<Mesh>) -> Result<Breakage, (usize, InvariantError)> {
+        let mut fragments = Vec::with_capacity(meshes.len());
+        for (i, m) in meshes.into_iter().enumerate() {
+            let solid = Solid::new(m).map_err(|e| (i, e))?;
+            fragments.push(Fragment {
+                mass: mass_properties(solid.mesh()),
+                solid,
+                id: i as u64 + 1,
+                parent: ROOT_ID,
+                depth: 1,
+            });
+        }
+        Ok(Breakage::Prefractured(Arc::new(fragments)))
+    }
 }
 
 /// How fragments collide.
