@@ -8,12 +8,14 @@
 //!    thesis's measure), on bunny-small and bunny-large from ../shared/meshes (skipped
 //!    with a message where absent) and on the built-in bunny.
 //!
-//! `cargo run --release -p shardkit-bench --bin scene-bench [-- --steps N --repeat R]`
+//! `cargo run --release -p shardkit-bench --bin scene-bench [-- --steps N --repeat R
+//! --hull-points P]`
 
 use shardkit::{Mesh, Solid};
 use shardkit_bench::load_obj;
 use shardkit_rapier::{
-    run_scene, Breakage, Budgets, DestructionWorld, Material, Motion, WorldOptions, SCENE_NAMES,
+    run_scene, Breakage, Budgets, ColliderKind, DestructionWorld, Material, Motion, WorldOptions,
+    SCENE_NAMES,
 };
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -47,6 +49,7 @@ fn stand(mesh: &Mesh, height: f32) -> Result<Solid, String> {
 fn fracture_frame(
     solid: &Solid,
     breakage: &Breakage,
+    collider: ColliderKind,
 ) -> Result<(f64, f64, f64, f64, usize), String> {
     let options = WorldOptions {
         budgets: Budgets {
@@ -62,6 +65,7 @@ fn fracture_frame(
         density: 1000.0,
         strength: 1e9,
         breakage: breakage.clone(),
+        collider,
         ..Default::default()
     };
     let id = w
@@ -93,7 +97,7 @@ fn fracture_frame(
 
 /// Physics ms of the steps with 380 or more fragments awake, after a 1 m crate breaks
 /// into 400 pieces 1 m above the floor; and the most fragments awake.
-fn pile_400(steps: u64) -> Result<(Vec<f64>, usize), String> {
+fn pile_400(steps: u64, collider: ColliderKind) -> Result<(Vec<f64>, usize), String> {
     let options = WorldOptions {
         budgets: Budgets {
             max_fragments: 1000,
@@ -114,6 +118,7 @@ fn pile_400(steps: u64) -> Result<(Vec<f64>, usize), String> {
             radius: 0.4,
             axes: [true; 3],
         },
+        collider,
         ..Default::default()
     };
     let id = w
@@ -142,14 +147,19 @@ fn pile_400(steps: u64) -> Result<(Vec<f64>, usize), String> {
 fn main() -> ExitCode {
     let mut steps = 300u64;
     let mut repeat = 5usize;
+    let mut hull_points = match Material::default().collider {
+        ColliderKind::Hull { max_points } => max_points as u64,
+        ColliderKind::Decomposition(_) => 64,
+    };
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let v = args.next().and_then(|v| v.parse::<u64>().ok());
         match (a.as_str(), v) {
             ("--steps", Some(v)) if v > 0 => steps = v,
             ("--repeat", Some(v)) if v > 0 => repeat = v as usize,
+            ("--hull-points", Some(v)) if v >= 4 => hull_points = v,
             _ => {
-                eprintln!("usage: scene-bench [--steps N] [--repeat R]");
+                eprintln!("usage: scene-bench [--steps N] [--repeat R] [--hull-points P]");
                 return ExitCode::from(2);
             }
         }
@@ -220,7 +230,11 @@ fn main() -> ExitCode {
     }
 
     // A 1 m crate broken into 400 pieces above the floor: the pieces fall and pile up.
-    match pile_400(steps.clamp(60, 240)) {
+    let collider = ColliderKind::Hull {
+        max_points: hull_points as usize,
+    };
+    println!("fragment colliders: hulls of at most {hull_points} points");
+    match pile_400(steps.clamp(60, 240), collider) {
         Ok((mut busy, most)) => println!(
             "pile-400: {} steps with >= 380 awake (most {most}): median {:.2} ms, worst {:.2} ms",
             busy.len(),
@@ -281,7 +295,7 @@ fn main() -> ExitCode {
         ] {
             let mut rows = Vec::new();
             for _ in 0..repeat {
-                match fracture_frame(&solid, &breakage) {
+                match fracture_frame(&solid, &breakage, collider) {
                     Ok(r) => rows.push(r),
                     Err(e) => {
                         eprintln!("{name} {method}: {e}");
