@@ -1,14 +1,16 @@
 // Types of `shardkit/core`: the fracture layer without three.js (typed arrays in and out).
 
 /** The `name` of an error that shardkit throws for bad input. */
-export type ShardkitErrorName = 'MeshError' | 'InvariantError' | 'FractureError' | 'OptionsError';
+export type ShardkitErrorName = 'MeshError' | 'InvariantError' | 'FractureError' | 'OptionsError' | 'WorldError';
 
 /**
  * An error for bad input. `name` says its kind: `MeshError` (buffers that make no mesh:
  * NaN, an index out of range, a length that is not a multiple of its item size, no
  * triangle), `InvariantError` (not a solid: open, non-manifold, inconsistently oriented,
  * a degenerate triangle), `FractureError` (the core could not break it), `OptionsError`
- * (an option unknown, of the wrong type or out of range). `message` is the Rust error's.
+ * (an option unknown, of the wrong type or out of range), `WorldError` (the destruction
+ * world refused a call: no object has the id, no collider fits the mesh). `message` is
+ * the Rust error's.
  */
 export class ShardkitError extends Error {
   constructor(name: ShardkitErrorName, message: string);
@@ -161,6 +163,14 @@ export class Solid {
   readonly triangleCount: number;
   /** Throws OptionsError or FractureError. */
   fracture(options?: RawFractureOptions): PackedMeshes;
+  /**
+   * The part below the plane through `point` with `normal` (the side the normal points
+   * away from), closed by a cap in INSIDE_MATERIAL, as a new Solid. Throws OptionsError
+   * for a zero normal, FractureError when nothing lies below.
+   */
+  cutBelow(point: ArrayLike<number>, normal: ArrayLike<number>): Solid;
+  /** The solid's mesh, packed as one mesh. */
+  packed(): PackedMeshes;
   /** Frees the wasm memory; the solid cannot be used after. */
   dispose(): void;
 }

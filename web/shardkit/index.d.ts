@@ -1,6 +1,6 @@
 // Types of `shardkit`: fracture for three.js.
-import type { BufferGeometry } from 'three';
-import type { MeshArrays, MeshReport, PackedMeshes, RawFractureOptions } from './core.js';
+import type { BufferGeometry, Euler, Group, Material, Object3D, Quaternion, Vector3 } from 'three';
+import type { MeshArrays, MeshReport, PackedMeshes, Point3, RawFractureOptions } from './core.js';
 
 export * from './core.js';
 
@@ -93,3 +93,247 @@ export class ShardkitWorker {
 
 /** `fracture` in a worker shared by every call. */
 export function fractureInWorker(geometry: BufferGeometry, options?: FractureOptions): Promise<BufferGeometry[]>;
+
+/**
+ * The part of a closed geometry below the plane through `point` with `normal`, closed by
+ * a cap in the group `insideMaterialIndex` (default: one more than the input's largest
+ * material). Throws OptionsError for a zero normal, FractureError when nothing is below.
+ */
+export function cutBelow(
+  geometry: BufferGeometry,
+  point: Point3Like,
+  normal: Point3Like,
+  options?: { insideMaterialIndex?: number },
+): BufferGeometry;
+
+/** A point or vector: an array, a typed array, or { x, y, z } (as THREE.Vector3). */
+export type Point3Like = readonly [number, number, number] | ArrayLike<number> | Vector3 | { x: number; y: number; z: number };
+/** A rotation: a quaternion [x, y, z, w] or { x, y, z, w } (as THREE.Quaternion), or a THREE.Euler. */
+export type RotationLike = readonly [number, number, number, number] | ArrayLike<number> | Quaternion | Euler | { x: number; y: number; z: number; w: number };
+
+/** The named scenes World.scene knows: bunny-drop, wall-shot, glass-pane, tower, stress. */
+export const SCENE_NAMES: readonly string[];
+
+/** Limits of a destruction world (shardkit-rapier's Budgets). */
+export interface Budgets {
+  /** Fractures carried out per step (0 to 256; default 2); later impacts wait in a queue. */
+  fracturesPerStep?: number;
+  /** Most fragment bodies alive at once (default 400): the oldest go first. */
+  maxFragments?: number;
+  /** Remove a fragment after this many seconds at rest (default 5), or false for never. */
+  removeAfterSleep?: number | false;
+  /** Speed (units/s) below which a fragment counts as at rest (default 0.05). */
+  restSpeed?: number;
+  /** Angular speed (rad/s) below which a fragment counts as at rest (default 0.5). */
+  restSpin?: number;
+  /** Remove a fragment this many seconds after it was made, or false (default). */
+  lifetime?: number | false;
+  /** Fragments below this share of their parent's volume are tiny (default 0.001). */
+  tinyVolume?: number;
+  /** What becomes of tiny fragments: merged into a sibling (default), kept, or culled. */
+  tiny?: 'keep' | 'merge' | 'cull';
+}
+
+/** The materials of the Object3Ds a World makes (each defaults to a MeshStandardMaterial). */
+export interface WorldMaterials {
+  /** Outside faces of destructibles and fragments: one material, or one per input group. */
+  outside?: Material | Material[];
+  /** Inside (cut) faces. */
+  inside?: Material;
+  /** Static boxes. */
+  static?: Material | Material[];
+  /** Projectiles. */
+  projectile?: Material | Material[];
+  /** Decals. */
+  decal?: Material;
+}
+
+/** Options of `World.create`. */
+export interface WorldOptions {
+  /** Default [0, -9.81, 0]. */
+  gravity?: Point3;
+  /** Seconds per step, in (0, 1]; default 1/60. */
+  dt?: number;
+  /** Seed of every fracture (an integer from 0 to 2^53 − 1; default 0). */
+  seed?: number;
+  budgets?: Budgets;
+  materials?: WorldMaterials;
+}
+
+/** A damage decal's look. */
+export interface DecalStyle {
+  /** Width and height of the quad (default 0.3). */
+  size?: number | readonly [number, number];
+  /** Depth of the projection box (default 0.2). */
+  depth?: number;
+  /** Decals kept per object; the oldest goes (default 16). */
+  maxPerObject?: number;
+}
+
+/** What a destructible object is made of and how it breaks (shardkit-rapier's Material). */
+export interface MaterialOptions {
+  /** Mass per unit volume (default 1). */
+  density?: number;
+  /** Contact force at which it breaks (default 100); decals from half of it. */
+  strength?: number;
+  /** 'planar': plane cuts near the impact; 'voronoi' (default): 3D Voronoi cells clustered
+   * at it; 'glass': a radial pattern made ahead of time placed at it. ('prefractured' is
+   * what `addPrefractured` gives.) */
+  method?: 'planar' | 'voronoi' | 'glass' | 'prefractured';
+  /** Fragments per fracture (default 16; glass: pattern sites, default 60). */
+  pieces?: number;
+  /** Planar: cuts within this distance of the impact (default 0: through it); Voronoi:
+   * the sites' spread (default 1); glass: the pattern's size (default 1). */
+  radius?: number;
+  /** Planar: the axes plane normals may use (default all). */
+  axes?: { x: boolean; y: boolean; z: boolean };
+  /** Voronoi: how strongly sites cluster at the impact (0 to 100; default 1). */
+  falloff?: number;
+  /** Glass: the pattern. */
+  glass?: { rays?: number; rings?: number; growth?: number; jitter?: number; seed?: number };
+  /** Fragments of this depth stay whole (0 to 16; default 2: fragments break once more). */
+  maxDepth?: number;
+  /** Fragments of a smaller volume stay whole. */
+  minVolume?: number;
+  /** Fragments whose largest side is smaller stay whole. */
+  minSize?: number;
+  /** One convex hull per fragment (default), or a convex decomposition (V-HACD). */
+  collider?: 'hull' | 'decomposition';
+  /** Hull points (4 to 1024; default 64). */
+  hullPoints?: number;
+  /** Share of the impact's impulse given to the fragments (0 to 10; default 0.5). */
+  impulseTransfer?: number;
+  /** Seconds a fragment must live before it breaks again (default 0.25). */
+  cooldown?: number;
+  friction?: number;
+  restitution?: number;
+  /** Damage decals at impacts of at least half the strength: true for the default style. */
+  decals?: boolean | DecalStyle;
+}
+
+/** Where an object goes. */
+export interface Placement {
+  position?: Point3Like;
+  /** Also accepted as `quaternion`. */
+  rotation?: RotationLike;
+  quaternion?: RotationLike;
+  /** 'dynamic' (default), or 'fixed' until it breaks (its fragments move). */
+  motion?: 'dynamic' | 'fixed';
+  material?: MaterialOptions;
+  /** This object's own materials; its fragments inherit them. */
+  materials?: Pick<WorldMaterials, 'outside' | 'inside'>;
+}
+
+/** One fracture of a step. */
+export interface FractureEvent {
+  /** The id of what broke (now removed). */
+  object: number;
+  /** The ids of its fragment bodies. */
+  fragments: number[];
+  /** Fragments merged into a sibling or culled. */
+  tiny: number;
+  massBefore: number;
+  massAfter: number;
+  /** Milliseconds in the core's fracture. */
+  fractureMs: number;
+  /** Milliseconds building colliders and bodies. */
+  colliderMs: number;
+}
+
+/** What one step did. */
+export interface StepReport {
+  step: number;
+  physicsMs: number;
+  /** Milliseconds in fractures, colliders included. */
+  fractureMs: number;
+  /** Impacts waiting for a fracture. */
+  queued: number;
+  /** Fractures refused (fragment cap) or failed. */
+  refused: number;
+  /** Fragments removed by the budgets. */
+  removed: number;
+  culledMass: number;
+  bodies: number;
+  /** Fragment bodies alive. */
+  fragments: number;
+  activeFragments: number;
+  /** Triangles over all objects. */
+  triangles: number;
+  fractures: FractureEvent[];
+}
+
+/** `world.info(id)`. */
+export interface ObjectInfo {
+  id: number;
+  kind: 'static' | 'dynamic' | 'projectile' | 'destructible' | 'fragment';
+  /** 0 unbroken, 1 for a first fragment. */
+  depth: number;
+  mass: number;
+  sleeping: boolean;
+  /** Health left (damage states only). */
+  health?: number;
+  /** The damaged model shown, 0 intact (damage states only). */
+  model?: number;
+  meshes: number;
+  triangles: number;
+  decals: number;
+  position: number[];
+  /** Quaternion x, y, z, w. */
+  rotation: number[];
+  linvel: number[];
+  centerOfMass: number[];
+}
+
+/** The events of a World and what their listeners get. */
+export interface WorldEvents {
+  added: { id: number; kind: ObjectInfo['kind']; depth: number; object: Group };
+  removed: { id: number; object: Group };
+  meshchanged: { id: number; object: Group; model?: number; health?: number };
+  decal: { id: number; object: Group; decals: number };
+  fracture: FractureEvent;
+  step: StepReport;
+}
+
+/**
+ * A destruction world (Rapier and shardkit in wasm) whose objects are Object3Ds under
+ * `root`, moved from one pose buffer in wasm memory each step. Bad input throws a
+ * ShardkitError with the Rust message; the world keeps working after it.
+ */
+export class World {
+  private constructor();
+  /** An empty world. */
+  static create(options?: WorldOptions): Promise<World>;
+  /** A named scene (SCENE_NAMES); `scripted: false` leaves out its scripted shots. */
+  static scene(name: string, options?: { seed?: number; scripted?: boolean; materials?: WorldMaterials }): Promise<World>;
+  /** Every object's Object3D (a Group named "KIND ID" of its meshes and decals). */
+  readonly root: Group;
+  readonly dt: number;
+  readonly time: number;
+  readonly objectCount: number;
+  on<K extends keyof WorldEvents>(type: K, listener: (event: WorldEvents[K]) => void): () => void;
+  off<K extends keyof WorldEvents>(type: K, listener: (event: WorldEvents[K]) => void): void;
+  addStaticBox(options: { center: Point3Like; halfExtents: Point3Like; materials?: Pick<WorldMaterials, 'outside'> }): number;
+  /** A destructible object: a closed geometry in its own frame. Returns its id. */
+  add(geometry: BufferGeometry | MeshArrays, options?: Placement): number;
+  /** Damage states: models (intact first) swap in as health falls past each threshold. */
+  addDamageable(models: (BufferGeometry | MeshArrays)[], options?: Placement & { health?: number; thresholds?: ArrayLike<number> }): number;
+  /** Swaps to fragments made ahead of time (in its frame) when it breaks. */
+  addPrefractured(whole: BufferGeometry | MeshArrays, fragments: (BufferGeometry | MeshArrays)[], options?: Placement): number;
+  spawnProjectile(options: { origin: Point3Like; velocity: Point3Like; radius?: number; density?: number }): number;
+  breakAt(id: number, point: Point3Like, impulse?: Point3Like): void;
+  hit(id: number, point: Point3Like, impulse: Point3Like, force: number): void;
+  addDecal(id: number, point: Point3Like, normal: Point3Like, style?: DecalStyle): boolean;
+  remove(id: number): void;
+  setVelocity(id: number, linvel: Point3Like, angvel?: Point3Like): void;
+  get(id: number): Group | undefined;
+  /** The world object id of `object` or its nearest ancestor that is one. */
+  idOf(object: Object3D): number | undefined;
+  ids(): number[];
+  info(id: number): ObjectInfo;
+  /** 16 hex digits. */
+  stateHash(): string;
+  step(): StepReport;
+  /** Steps as `seconds` of real time need, at most `maxSteps` (default 4). */
+  advance(seconds: number, maxSteps?: number): StepReport[];
+  dispose(): void;
+}

@@ -13,7 +13,7 @@ pub(crate) struct Hit {
     pub force: f32,
     /// The impulse the collider's body received during the step (world frame).
     pub impulse: Vector,
-    /// The contact point, weighted by impulse (world frame).
+    /// The contact point on the hit collider's surface, weighted by impulse (world frame).
     pub point: Vector,
     /// The unit direction the collider was pushed in: the negated outward normal of its
     /// surface at the contact (world frame).
@@ -67,26 +67,28 @@ impl EventHandler for HitCollector {
             return;
         };
         let mut impulse = Vector::ZERO;
-        let mut weighted = Vector::ZERO;
+        // Each side's own contact points: with predictive contacts, the two points of a
+        // fast body's contact can be a step's travel apart, and their midpoint floats in
+        // front of the surface hit.
+        let mut weighted = [Vector::ZERO; 2];
         let mut weight = 0.0;
         let mut normal = Vector::ZERO;
         for m in contact_pair.solver_manifolds() {
             let mut sum = 0.0;
             for pt in m.contacts() {
                 let w = pt.data.impulse.abs();
-                let p1 = c1.position().transform_point(pt.local_p1);
-                let p2 = c2.position().transform_point(pt.local_p2);
-                weighted += (p1 + p2) * (0.5 * w);
+                weighted[0] += c1.position().transform_point(pt.local_p1) * w;
+                weighted[1] += c2.position().transform_point(pt.local_p2) * w;
                 weight += w;
                 sum += pt.data.impulse;
             }
             impulse += m.data.normal * sum;
             normal += m.data.normal * sum.abs();
         }
-        if weight <= 0.0 || !weighted.is_finite() {
+        if weight <= 0.0 || !weighted.iter().all(|p| p.is_finite()) {
             return;
         }
-        let point = weighted / weight;
+        let [point1, point2] = weighted.map(|p| p / weight);
         let normal = normal.normalize_or_zero();
         // The normal points from the first collider to the second: the second is pushed
         // along it, the first against it.
@@ -95,14 +97,14 @@ impl EventHandler for HitCollector {
             collider: contact_pair.collider1,
             force: total_force_magnitude,
             impulse: -impulse,
-            point,
+            point: point1,
             push: -normal,
         });
         hits.push(Hit {
             collider: contact_pair.collider2,
             force: total_force_magnitude,
             impulse,
-            point,
+            point: point2,
             push: normal,
         });
     }

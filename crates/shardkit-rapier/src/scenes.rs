@@ -226,9 +226,11 @@ pub fn scene(name: &str, seed: u64) -> Result<Scene, WorldError> {
         "tower" => {
             let mut w = DestructionWorld::new(options)?;
             floor(&mut w)?;
+            // Strong enough to carry the five crates above (3.7 kN on the lowest) and
+            // the stack's settling, not the ball.
             let material = Material {
                 density: 600.0,
-                strength: 4000.0,
+                strength: 15_000.0,
                 breakage: Breakage::Planar {
                     pieces: 8,
                     radius: 0.1,

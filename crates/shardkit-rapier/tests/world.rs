@@ -908,3 +908,83 @@ fn bad_options_are_errors() {
     assert!(bad_states.is_err());
     assert!(scene("no-such-scene", 0).is_err());
 }
+
+#[test]
+fn the_tower_stands_until_the_ball_hits_it() {
+    // Regression: with a strength of 4,000 the lowest crates broke under the five above
+    // them in the first steps, before the shot at step 30.
+    let mut s = scene("tower", 0).unwrap();
+    for step in 1..=29 {
+        assert!(
+            s.step().fractures.is_empty(),
+            "broke by itself at step {step}"
+        );
+    }
+    let mut broke = 0;
+    for _ in 0..90 {
+        broke += s.step().fractures.len();
+    }
+    assert!(broke >= 2, "the ball broke {broke} crates");
+}
+
+#[test]
+fn a_hit_is_located_on_the_surface_of_what_was_hit() {
+    // Regression: the contact point was the midpoint of both sides' points, which for a
+    // fast ball with predictive contacts floats in front of the wall.
+    let mut w = world(Budgets::default());
+    // A fixed wall, its front face at z = 0.15 in its frame, that never breaks (depth 0
+    // is its limit) and takes a decal from half its strength on, in a box only 5 cm deep.
+    let material = Material {
+        strength: 2.0e4,
+        breakage: Breakage::Planar {
+            pieces: 2,
+            radius: 0.0,
+            axes: [true; 3],
+        },
+        policy: BreakPolicy {
+            max_depth: 0,
+            ..Default::default()
+        },
+        decals: Some(DecalStyle {
+            size: [0.3, 0.3],
+            depth: 0.05,
+            max_per_object: 4,
+        }),
+        ..Default::default()
+    };
+    let wall = builtin::cube(1.0)
+        .map_positions(|p| [p[0] * 3.0, p[1] * 2.0, p[2] * 0.3])
+        .unwrap();
+    let id = w
+        .add_destructible(
+            Solid::new(wall).unwrap(),
+            [0.0, 1.0, 0.0],
+            IDENTITY,
+            Motion::Fixed,
+            material,
+        )
+        .unwrap();
+    w.spawn_projectile([0.2, 1.1, 5.0], [0.0, 0.0, -60.0], 0.05, 7800.0)
+        .unwrap();
+    let mut decals = 0;
+    for _ in 0..20 {
+        w.step();
+        decals = w.object(id).map_or(0, |o| o.decals.len());
+        if decals > 0 {
+            break;
+        }
+    }
+    assert_eq!(
+        decals, 1,
+        "the shot left no decal within 5 cm of the wall's face"
+    );
+    let o = w.object(id).unwrap();
+    let d = o.decals[0];
+    // In the wall's frame the face is z = 0.15 (lifted by the 1e-3 offset).
+    for p in &d.positions {
+        assert!(
+            (p[2] - 0.151).abs() < 1e-3,
+            "decal vertex {p:?} off the face"
+        );
+    }
+}

@@ -48,6 +48,28 @@ impl JsSolid {
         Ok(fracture_solid(&self.solid, &value::from_js(options)?)?)
     }
 
+    /// The part of the solid below the plane through `point` with `normal` (on the side
+    /// the normal points away from), closed by a cap in the inside material: the core's
+    /// `plane_split`. Throws `OptionsError` for a plane with a zero normal or a
+    /// non-finite value, `FractureError` when the cut fails or leaves nothing below.
+    #[wasm_bindgen(js_name = cutBelow)]
+    pub fn cut_below(&self, point: &[f64], normal: &[f64]) -> Result<JsSolid, BindError> {
+        let three = |v: &[f64], name: &str| -> Result<[f64; 3], BindError> {
+            <[f64; 3]>::try_from(v).map_err(|_| {
+                BindError::options(format!("{name} must hold 3 numbers, got {}", v.len()))
+            })
+        };
+        let plane = shardkit::Plane::new(three(point, "point")?, three(normal, "normal")?)?;
+        let split = shardkit::plane_split(self.solid.mesh(), &plane, &Default::default())?;
+        let below = split.below.ok_or_else(|| {
+            BindError::new(
+                crate::error::ErrorKind::Fracture,
+                "nothing of the solid lies below the plane",
+            )
+        })?;
+        Ok(JsSolid::from_solid(shardkit::Solid::new(below)?))
+    }
+
     /// The solid's mesh, packed (one mesh).
     pub fn mesh(&self) -> Result<PackedMeshes, JsValue> {
         Ok(PackedMeshes::new(Packed::from_mesh(self.solid.mesh())?))
@@ -63,6 +85,23 @@ impl JsSolid {
     #[wasm_bindgen(getter, js_name = triangleCount)]
     pub fn triangle_count(&self) -> usize {
         self.solid.mesh().triangle_count()
+    }
+}
+
+impl JsSolid {
+    /// Wraps a checked solid.
+    pub fn from_solid(solid: shardkit::Solid) -> JsSolid {
+        JsSolid { solid }
+    }
+
+    /// The solid.
+    pub fn solid(&self) -> &shardkit::Solid {
+        &self.solid
+    }
+
+    /// The solid, moved out.
+    pub fn into_solid(self) -> shardkit::Solid {
+        self.solid
     }
 }
 

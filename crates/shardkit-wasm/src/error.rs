@@ -17,17 +17,21 @@ pub enum ErrorKind {
     /// An option is unknown, of the wrong type or out of range; or a built-in mesh name is
     /// unknown.
     Options,
+    /// The destruction world refused a call ([`shardkit_rapier::WorldError`]): no object
+    /// has the id, or no collider can be built for the mesh.
+    World,
 }
 
 impl ErrorKind {
-    /// The JS error's `name`: `MeshError`, `InvariantError`, `FractureError` or
-    /// `OptionsError`.
+    /// The JS error's `name`: `MeshError`, `InvariantError`, `FractureError`,
+    /// `OptionsError` or `WorldError`.
     pub fn name(self) -> &'static str {
         match self {
             ErrorKind::Mesh => "MeshError",
             ErrorKind::Invariant => "InvariantError",
             ErrorKind::Fracture => "FractureError",
             ErrorKind::Options => "OptionsError",
+            ErrorKind::World => "WorldError",
         }
     }
 }
@@ -80,6 +84,33 @@ impl From<shardkit::InvariantError> for BindError {
 impl From<shardkit::FractureError> for BindError {
     fn from(e: shardkit::FractureError) -> BindError {
         BindError::new(ErrorKind::Fracture, e.to_string())
+    }
+}
+
+impl From<shardkit::PlaneError> for BindError {
+    fn from(e: shardkit::PlaneError) -> BindError {
+        BindError::options(e.to_string())
+    }
+}
+
+impl From<shardkit::CutError> for BindError {
+    fn from(e: shardkit::CutError) -> BindError {
+        BindError::new(ErrorKind::Fracture, e.to_string())
+    }
+}
+
+impl From<shardkit_rapier::WorldError> for BindError {
+    /// The world's message; the kind by its variant: a mesh that is not a solid is an
+    /// [`ErrorKind::Invariant`], a bad value an [`ErrorKind::Options`], the rest
+    /// [`ErrorKind::World`].
+    fn from(e: shardkit_rapier::WorldError) -> BindError {
+        use shardkit_rapier::WorldError as W;
+        let kind = match e {
+            W::Mesh(_) => ErrorKind::Invariant,
+            W::InvalidOption(_) => ErrorKind::Options,
+            W::NoCollider | W::UnknownObject(_) => ErrorKind::World,
+        };
+        BindError::new(kind, e.to_string())
     }
 }
 

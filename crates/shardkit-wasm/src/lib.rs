@@ -7,6 +7,10 @@
 //! fragment's triangles ordered by material into draw groups). Bad input comes back as a
 //! JS `Error` whose `name` is [`ErrorKind::name`] and whose message is the Rust error's;
 //! everything is checked before the core runs, so that no input makes the module trap.
+//!
+//! [`World`] wraps `shardkit_rapier`'s destruction world in the same way: options into
+//! its types (`world_options`), its reports into plain classes (`world_report`), and the
+//! objects' poses into one buffer a frame that JS views in wasm memory.
 
 #![warn(missing_docs)]
 
@@ -16,6 +20,9 @@ mod input;
 mod options;
 mod packed;
 mod value;
+mod world;
+mod world_options;
+mod world_report;
 
 pub use bindings::{
     builtin, builtin_names, check_closed, fracture, inside_material, inspect, max_fragments,
@@ -25,3 +32,9 @@ pub use error::{BindError, ErrorKind};
 pub use options::{method, MAX_FRAGMENTS};
 pub use packed::Packed;
 pub use value::{from_js, Value, MAX_DEPTH};
+pub use world::{scene_names, wasm_memory, World};
+pub use world_options::{MAX_COORDINATE, MAX_FORCE, MAX_SPEED};
+pub use world_report::{
+    DecalMeshes, FractureReport, ObjectInfo, StepReport, EVENT_ADDED, EVENT_DECAL,
+    EVENT_MESH_CHANGED, EVENT_REMOVED,
+};

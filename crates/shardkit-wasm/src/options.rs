@@ -17,7 +17,7 @@ use shardkit::{
 pub const MAX_FRAGMENTS: usize = 10_000;
 
 /// Largest integer a JS number holds exactly (`Number.MAX_SAFE_INTEGER`).
-const MAX_SAFE_INTEGER: f64 = 9_007_199_254_740_991.0;
+pub(crate) const MAX_SAFE_INTEGER: f64 = 9_007_199_254_740_991.0;
 
 const TOP_KEYS: &[&str] = &[
     "fractureMethod",
@@ -255,7 +255,7 @@ fn planes(v: &Value) -> Result<Normals, BindError> {
 }
 
 /// Refuses the keys of `options` that are not in `known` (`prefix` names the section).
-fn check_keys(options: &Value, known: &[&str], prefix: &str) -> Result<(), BindError> {
+pub(crate) fn check_keys(options: &Value, known: &[&str], prefix: &str) -> Result<(), BindError> {
     match options.keys().find(|k| !known.contains(k)) {
         Some(k) => Err(BindError::options(format!(
             "unknown option \"{prefix}{k}\" (known: {})",
@@ -266,7 +266,7 @@ fn check_keys(options: &Value, known: &[&str], prefix: &str) -> Result<(), BindE
 }
 
 /// The nested options object `key`, its keys checked.
-fn section<'a>(
+pub(crate) fn section<'a>(
     options: &'a Value,
     key: &str,
     known: &[&str],
@@ -299,7 +299,7 @@ fn either<T>(
     }
 }
 
-fn describe(v: &Value) -> String {
+pub(crate) fn describe(v: &Value) -> String {
     match v {
         Value::Number(x) => format!("{x}"),
         Value::String(s) => format!("\"{s}\""),
@@ -308,21 +308,21 @@ fn describe(v: &Value) -> String {
     }
 }
 
-fn wrong_type(key: &str, expected: &str, found: &Value) -> BindError {
+pub(crate) fn wrong_type(key: &str, expected: &str, found: &Value) -> BindError {
     BindError::options(format!(
         "{key} must be {expected}, got {}",
         found.type_name()
     ))
 }
 
-fn number(v: &Value, key: &str) -> Result<f64, BindError> {
+pub(crate) fn number(v: &Value, key: &str) -> Result<f64, BindError> {
     match v {
         Value::Number(x) => Ok(*x),
         other => Err(wrong_type(key, "a number", other)),
     }
 }
 
-fn finite(v: &Value, key: &str) -> Result<f64, BindError> {
+pub(crate) fn finite(v: &Value, key: &str) -> Result<f64, BindError> {
     let x = number(v, key)?;
     if x.is_finite() {
         Ok(x)
@@ -331,7 +331,7 @@ fn finite(v: &Value, key: &str) -> Result<f64, BindError> {
     }
 }
 
-fn positive(v: &Value, key: &str) -> Result<f64, BindError> {
+pub(crate) fn positive(v: &Value, key: &str) -> Result<f64, BindError> {
     let x = number(v, key)?;
     if x.is_finite() && x > 0.0 {
         Ok(x)
@@ -343,7 +343,12 @@ fn positive(v: &Value, key: &str) -> Result<f64, BindError> {
 }
 
 /// The integer option `key` of `map`, in `min..=max`.
-fn integer(map: &Value, key: &str, min: u64, max: u64) -> Result<Option<u64>, BindError> {
+pub(crate) fn integer(
+    map: &Value,
+    key: &str,
+    min: u64,
+    max: u64,
+) -> Result<Option<u64>, BindError> {
     let Some(v) = map.get(key) else {
         return Ok(None);
     };
@@ -358,7 +363,7 @@ fn integer(map: &Value, key: &str, min: u64, max: u64) -> Result<Option<u64>, Bi
 }
 
 /// The finite coordinates of a point: `[a, b, …]` or `{ x, y, … }`.
-fn coordinates<const N: usize>(v: &Value, key: &str) -> Result<[f64; N], BindError> {
+pub(crate) fn coordinates<const N: usize>(v: &Value, key: &str) -> Result<[f64; N], BindError> {
     const NAMES: [&str; 3] = ["x", "y", "z"];
     let bad = || {
         BindError::options(format!(
@@ -382,11 +387,11 @@ fn coordinates<const N: usize>(v: &Value, key: &str) -> Result<[f64; N], BindErr
     Ok(out)
 }
 
-fn point3(v: &Value, key: &str) -> Result<[f64; 3], BindError> {
+pub(crate) fn point3(v: &Value, key: &str) -> Result<[f64; 3], BindError> {
     coordinates::<3>(v, key)
 }
 
-fn point2(v: &Value, key: &str) -> Result<[f64; 2], BindError> {
+pub(crate) fn point2(v: &Value, key: &str) -> Result<[f64; 2], BindError> {
     coordinates::<2>(v, key)
 }
 

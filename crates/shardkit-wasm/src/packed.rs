@@ -123,6 +123,24 @@ impl Packed {
         Packed::from_meshes([(mesh, &mass, shardkit::ROOT_ID, shardkit::ROOT_ID, 0)])
     }
 
+    /// Packs the meshes of one world object (in its frame), each with its mass
+    /// properties, all at the object's fracture `depth`.
+    ///
+    /// # Errors
+    /// As [`Packed::from_fragments`].
+    pub fn from_object(meshes: &[&Mesh], depth: u32) -> Result<Packed, BindError> {
+        let masses: Vec<MassProperties> = meshes
+            .iter()
+            .map(|m| shardkit::mass_properties(m))
+            .collect();
+        Packed::from_meshes(
+            meshes
+                .iter()
+                .zip(&masses)
+                .map(|(m, mass)| (*m, mass, shardkit::ROOT_ID, shardkit::ROOT_ID, depth)),
+        )
+    }
+
     fn from_meshes<'a>(
         meshes: impl IntoIterator<Item = (&'a Mesh, &'a MassProperties, u64, u64, u32)> + Clone,
     ) -> Result<Packed, BindError> {

@@ -1,4 +1,5 @@
-// The heads-up display: frame time, last fracture time, fragment and triangle counts.
+// The heads-up display: frame time, the last fracture's time, fragment and triangle
+// counts, and lines a scene adds (decals, damage state).
 export class Hud {
   constructor(element) {
     this.element = element;
@@ -16,9 +17,10 @@ export class Hud {
     const fracture = status.lastFractureMs === null ? '—' : `${status.lastFractureMs.toFixed(1)} ms`;
     this.element.textContent = [
       `frame      ${this.frameMs.toFixed(1)} ms`,
-      `fracture   ${fracture}${status.busy ? ' (working…)' : ''}`,
+      `fracture   ${fracture}`,
       `fragments  ${status.fragments}`,
       `triangles  ${status.triangles}`,
+      ...(status.hudLines ?? []),
     ].join('\n');
   }
 }

@@ -1,23 +1,33 @@
 // The demo's shell: a renderer, a scene switcher (`?scene=NAME`), the options panel and
-// the HUD. Each scene is a module under ./scenes with { title, create(context) }.
+// the HUD. Each scene is a module under ./scenes with { title, view, fields, build }, run
+// by ./physics.js.
 import { WebGLRenderer } from 'three';
 import { Hud } from './hud.js';
 import { Panel } from './panel.js';
+import { runScene } from './physics.js';
+import * as damage from './scenes/damage.js';
+import * as decals from './scenes/decals.js';
 import * as fracture from './scenes/fracture.js';
+import { bunnyDrop, glass, stress, tower, voronoi } from './scenes/named.js';
+import * as prefractured from './scenes/prefractured.js';
 
 /** The scenes, by the name `?scene=` takes; the first is the default. */
-const SCENES = { fracture };
+const SCENES = {
+  fracture,
+  decals,
+  damage,
+  prefractured,
+  glass,
+  voronoi,
+  tower,
+  stress,
+  'bunny-drop': bunnyDrop,
+};
 
 /** What the browser tests read: counts, timings and errors (see test/browser.test.mjs). */
 const status = {
   scene: null,
   ready: false,
-  fragments: 0,
-  triangles: 0,
-  fractures: 0,
-  lastFractureMs: null,
-  busy: false,
-  animating: false,
   errors: [],
 };
 window.__shardkit = status;
@@ -26,6 +36,16 @@ function showMessage(text) {
   const el = document.getElementById('message');
   el.textContent = text;
   el.hidden = false;
+}
+
+/** Whether WebGL is drawn in software here (SwiftShader, llvmpipe). */
+function softwareRenderer() {
+  const gl = document.createElement('canvas').getContext('webgl2');
+  if (!gl) return false;
+  const info = gl.getExtension('WEBGL_debug_renderer_info');
+  const name = info ? String(gl.getParameter(info.UNMASKED_RENDERER_WEBGL)) : '';
+  gl.getExtension('WEBGL_lose_context')?.loseContext();
+  return /swiftshader|llvmpipe|software/i.test(name);
 }
 
 function sceneLinks(current) {
@@ -51,11 +71,14 @@ async function start() {
   }
   status.scene = name;
   const canvas = document.getElementById('view');
-  const renderer = new WebGLRenderer({ canvas, antialias: true });
+  // Multisampling costs a software renderer (SwiftShader, as in headless browsers) about
+  // as much as drawing several times: leave it out there (or with `?aa=0`).
+  const antialias = params.get('aa') !== '0' && !softwareRenderer();
+  const renderer = new WebGLRenderer({ canvas, antialias });
   renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
   const hud = new Hud(document.getElementById('hud'));
   const panel = new Panel(document.getElementById('panel'));
-  const scene = await module.create({ renderer, canvas, hud, panel, status, params, showMessage });
+  const scene = await runScene(module, { renderer, canvas, panel, status, params, showMessage });
 
   const resize = () => {
     renderer.setSize(window.innerWidth, window.innerHeight, false);

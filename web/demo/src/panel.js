@@ -53,6 +53,29 @@ export class Panel {
     return b;
   }
 
+  /** Calls `f(label)` when the input `label` changes. */
+  onChange(f) {
+    this.form.addEventListener('change', (e) => this.inputs.has(e.target.name) && f(e.target.name));
+  }
+
+  /** Hides an input that the scene does not use (and its label). */
+  hide(label) {
+    const i = this.inputs.get(label);
+    i.hidden = true;
+    i.disabled = true;
+    const l = this.form.querySelector(`label[for="${i.id}"]`);
+    if (l) l.hidden = true;
+  }
+
+  /** A line of text across the panel. */
+  note(text) {
+    const p = document.createElement('p');
+    p.className = 'wide note';
+    p.textContent = text;
+    this.form.append(p);
+    return p;
+  }
+
   /** The value of an input: a number, a boolean or a string. */
   value(label) {
     const i = this.inputs.get(label);

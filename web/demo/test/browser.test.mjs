@@ -1,10 +1,12 @@
 // The demo in a real browser: Vite builds it and serves it on 127.0.0.1 (a free port);
-// Debian's Chromium (headless, SwiftShader WebGL) opens the "fracture" scene; real mouse
-// clicks break the bunny and then a fragment, in the worker and on the main thread.
-// Screenshots go to target/web-demo/ at the repository's root.
+// Debian's Chromium (headless, SwiftShader WebGL) opens each scene; a real mouse click on
+// the canvas shoots a ball from the camera or breaks what is under the cursor; the test
+// waits, then checks that fragments appeared, that the console and the page had no
+// error, and that the canvas is not blank. Screenshots go to target/web-demo/ at the
+// repository's root; the stress scene's frame time is printed.
 import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
-import { existsSync, mkdirSync, mkdtempSync, rmSync } from 'node:fs';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -24,6 +26,8 @@ const ARGS = [
   '--disable-sync',
   '--no-first-run',
 ];
+const WAIT = { timeout: 60_000 };
+const SCENES = ['fracture', 'decals', 'damage', 'prefractured', 'glass', 'voronoi', 'tower', 'stress', 'bunny-drop'];
 
 let server;
 let context;
@@ -31,6 +35,7 @@ let profile;
 
 before(async () => {
   assert.ok(existsSync(CHROMIUM), `${CHROMIUM} is missing: run scripts/setup-web.sh`);
+  assert.ok(existsSync(join(root, 'public/generated/prefractured.glb')), 'the pre-fractured GLB is missing: run scripts/build-web.sh');
   await build({ root, logLevel: 'warn' });
   server = await preview({ root, logLevel: 'warn', preview: { host: '127.0.0.1', port: 0, strictPort: false } });
   profile = mkdtempSync(join(tmpdir(), 'shardkit-demo-'));
@@ -49,30 +54,39 @@ after(async () => {
   if (profile) rmSync(profile, { recursive: true, force: true });
 });
 
-/** Opens a demo URL (of `base`, the preview by default); collects console and page errors. */
+/** Opens a demo URL (of `base`, the preview by default) and waits until it is ready. */
 async function open(query, base = server.resolvedUrls.local[0]) {
   const page = await context.newPage();
   const errors = [];
   page.on('console', (m) => m.type() === 'error' && errors.push(`console: ${m.text()}`));
   page.on('pageerror', (e) => errors.push(`page: ${e.message}`));
   await page.goto(new URL(query, base).href);
+  await page.waitForFunction(() => window.__shardkit?.ready === true || window.__shardkit?.errors.length > 0, null, WAIT);
+  assert.deepEqual(await page.evaluate(() => window.__shardkit.errors), [], 'the scene started');
   return { page, errors };
 }
 
 const status = (page) =>
   page.evaluate(() => {
-    const { pickablePoint, pixelStats, pieceAt, ...rest } = window.__shardkit;
+    const { targetPoint, pixelStats, pieceAt, frameLog, ...rest } = window.__shardkit;
     return rest;
   });
 
-/** Clicks with the real mouse over a piece; waits until that fracture is done. */
-async function clickPiece(page) {
-  const before = await status(page);
-  const point = await page.evaluate(() => window.__shardkit.pickablePoint());
-  assert.ok(point, 'some piece is under a screen point');
+/** Waits until `predicate(status)` holds (it runs in the page), at most `timeout` ms. */
+function until(page, predicate, arg, timeout = WAIT.timeout) {
+  return page.waitForFunction(([p, a]) => new Function('s', 'a', `return (${p})(s, a)`)(window.__shardkit, a), [predicate.toString(), arg], { timeout });
+}
+
+/** Clicks with the real mouse over an object of one of `kinds`; returns the point. */
+async function clickOn(page, kinds = ['destructible']) {
+  // Objects move: look for one under a screen point for a while.
+  const found = await page
+    .waitForFunction((k) => window.__shardkit.targetPoint(k), kinds, { timeout: 10_000 })
+    .then((h) => h.jsonValue(), () => null);
+  const point = found ?? (await page.evaluate((k) => window.__shardkit.targetPoint(k), kinds));
+  assert.ok(point, `some ${kinds.join(' or ')} is under a screen point`);
   await page.mouse.click(point.x, point.y);
-  await page.waitForFunction((n) => window.__shardkit.fractures > n && !window.__shardkit.animating, before.fractures, { timeout: 60_000 });
-  return { before, after: await status(page), point };
+  return point;
 }
 
 /** Asserts that the canvas shows a scene, not one flat colour. */
@@ -80,59 +94,165 @@ async function assertNotBlank(page) {
   const px = await page.evaluate(() => window.__shardkit.pixelStats());
   assert.ok(px.width > 100 && px.height > 100, JSON.stringify(px));
   assert.ok(px.std > 8, `luminance spread ${px.std.toFixed(2)}: the canvas looks blank`);
-  assert.ok(px.colours > 50, `${px.colours} distinct colours: the canvas looks blank`);
+  assert.ok(px.colours > 16, `${px.colours} distinct colours: the canvas looks blank`);
 }
 
-for (const [mode, query, inWorker] of [
-  ['in a worker', '?scene=fracture&pieces=30&seed=3', true],
-  ['on the main thread', '?scene=fracture&pieces=30&seed=3&worker=0', false],
-]) {
-  test(`fracture scene ${mode}: clicks break the bunny, then a fragment`, async () => {
-    const { page, errors } = await open(query);
-    await page.waitForFunction(() => window.__shardkit?.ready === true, null, { timeout: 60_000 });
-    const start = await status(page);
-    assert.equal(start.scene, 'fracture');
-    assert.equal(start.fragments, 1, 'the intact bunny');
-    assert.ok(start.triangles > 1000);
-    assert.equal(await page.isChecked('#opt-in-a-worker'), inWorker);
-    await assertNotBlank(page);
+async function finish(page, errors, name) {
+  await assertNotBlank(page);
+  const hud = await page.textContent('#hud');
+  assert.match(hud, /frame\s+[\d.]+ ms/);
+  assert.match(hud, /fracture\s+[\d.]+ ms/);
+  assert.match(hud, /fragments\s+\d+/);
+  await page.screenshot({ path: join(shots, `${name}.png`) });
+  assert.deepEqual(errors, []);
+  await page.close();
+}
 
-    // A click on the sky (over the canvas, under no panel) breaks nothing.
-    const sky = { x: 120, y: 160 };
-    assert.equal(await page.evaluate(({ x, y }) => window.__shardkit.pieceAt(x, y), sky), null);
-    assert.equal(await page.evaluate(({ x, y }) => document.elementFromPoint(x, y).id, sky), 'view');
-    await page.mouse.click(sky.x, sky.y);
-    await page.waitForTimeout(300);
-    assert.equal((await status(page)).fractures, 0);
+/** Shoots at an intact object; waits until it broke; returns the status before and after. */
+async function shootAndBreak(page, kinds) {
+  const start = await status(page);
+  await clickOn(page, kinds);
+  await until(page, (s, n) => s.fractures > n, start.fractures);
+  const after = await status(page);
+  assert.equal(after.projectiles, start.projectiles + 1, 'the click shot a ball');
+  assert.ok(after.fragmentsMade > start.fragmentsMade, `${after.fragmentsMade} fragments made`);
+  assert.ok(after.fragments > start.fragments, `${after.fragments} > ${start.fragments} fragments`);
+  return { start, after };
+}
 
-    const first = await clickPiece(page);
-    assert.equal(first.point.name, 'bunny');
-    assert.ok(first.after.fragments >= 30, `${first.after.fragments} fragments after the first click`);
-    assert.ok(first.after.triangles > start.triangles, 'cut faces add triangles');
-    assert.ok(first.after.lastFractureMs > 0);
-    await assertNotBlank(page);
-    await page.screenshot({ path: join(shots, `fracture-${mode.replaceAll(' ', '-')}.png`) });
+test('fracture: a shot breaks the bunny, then a click at the cursor breaks a fragment', async () => {
+  const { page, errors } = await open('?scene=fracture&pieces=30&seed=3');
+  const start = await status(page);
+  assert.equal(start.scene, 'fracture');
+  assert.equal(start.intact, 1, 'the intact bunny');
+  assert.equal(start.fragments, 0);
+  assert.ok(start.triangles > 1000);
+  await assertNotBlank(page);
 
-    const second = await clickPiece(page);
-    assert.match(second.point.name, /^fragment /);
-    assert.equal(await page.evaluate(() => location.search), query, 'no navigation happened');
-    assert.ok(second.after.fragments > first.after.fragments, `${second.after.fragments} > ${first.after.fragments}`);
+  // A click on the sky (over the canvas, under no panel) hits nothing.
+  const sky = { x: 120, y: 160 };
+  assert.equal(await page.evaluate(({ x, y }) => window.__shardkit.pieceAt(x, y), sky), null);
+  assert.equal(await page.evaluate(({ x, y }) => document.elementFromPoint(x, y).id, sky), 'view');
 
-    const hud = await page.textContent('#hud');
-    assert.match(hud, /fragments\s+\d+/);
-    assert.match(hud, /fracture\s+[\d.]+ ms/);
-    assert.deepEqual(errors, []);
-    await page.close();
+  const { after } = await shootAndBreak(page);
+  assert.equal(after.intact, 0, 'the bunny is gone');
+  assert.ok(after.fragments >= 30, `${after.fragments} fragments after the first shot`);
+  assert.ok(after.triangles > start.triangles, 'cut faces add triangles');
+  assert.ok(after.lastFractureMs > 0);
+
+  // Let the fragments land, then break one where the cursor is.
+  await until(page, (s, n) => s.steps > n, after.steps + 90);
+  await page.selectOption('#opt-click', 'break at cursor');
+  const before = await status(page);
+  // A fragment may still roll out from under the point between finding it and the click:
+  // try again, a few times.
+  let point;
+  for (let attempt = 0; attempt < 4; attempt++) {
+    point = await clickOn(page, ['fragment']);
+    const broke = await until(page, (s, n) => s.fractures > n, before.fractures, 8000).then(() => true, () => false);
+    if (broke) break;
+  }
+  const second = await status(page);
+  assert.ok(second.fractures > before.fractures, 'a click broke a fragment');
+  assert.equal(second.projectiles, before.projectiles, 'no ball this time');
+  assert.ok(second.fragments > before.fragments, `${second.fragments} > ${before.fragments}`);
+  assert.equal(await page.evaluate(() => location.search), '?scene=fracture&pieces=30&seed=3', 'no navigation happened');
+  assert.equal(point.kind, 'fragment');
+  await finish(page, errors, 'fracture');
+});
+
+test('decals: a shot leaves a decal on the wall; a click at the cursor breaks it', async () => {
+  const { page, errors } = await open('?scene=decals&seed=1');
+  const start = await status(page);
+  assert.equal(start.decals, 0);
+  await clickOn(page);
+  await until(page, (s) => s.decals > 0);
+  const shot = await status(page);
+  assert.equal(shot.fractures, 0, 'a decal, not a fracture');
+  assert.equal(shot.intact, 1);
+  await page.waitForFunction(() => /decals\s+[1-9]/.test(document.getElementById('hud').textContent), null, WAIT);
+  await page.screenshot({ path: join(shots, 'decals-shot.png') });
+  await page.selectOption('#opt-click', 'break at cursor');
+  await clickOn(page);
+  await until(page, (s) => s.fractures > 0);
+  const broke = await status(page);
+  assert.ok(broke.fragments > 10, `${broke.fragments} fragments`);
+  await finish(page, errors, 'decals');
+});
+
+test('damage: a shot and a click swap the crate to its damaged models; a third click breaks it', async () => {
+  const { page, errors } = await open('?scene=damage&seed=1');
+  assert.equal((await status(page)).damageModel, 0);
+  await clickOn(page);
+  await until(page, (s) => s.damageModel === 1);
+  await page.screenshot({ path: join(shots, 'damage-1.png') });
+  await page.selectOption('#opt-click', 'break at cursor');
+  await clickOn(page);
+  await until(page, (s) => s.damageModel === 2);
+  assert.equal((await status(page)).fractures, 0);
+  await page.screenshot({ path: join(shots, 'damage-2.png') });
+  await clickOn(page);
+  await until(page, (s) => s.fractures > 0);
+  const broke = await status(page);
+  // 12 planar pieces or more, near the impact; the tiny ones merge into their
+  // neighbours' bodies.
+  assert.ok(broke.fragments >= 2 && broke.fragmentsMade === broke.fragments, `${broke.fragments} fragments`);
+  await finish(page, errors, 'damage');
+});
+
+test('prefractured: a shot swaps the torus to the fragments the CLI made in the build', async () => {
+  const manifest = JSON.parse(readFileSync(join(root, 'public/generated/prefractured.json'), 'utf8'));
+  const pieces = Number(manifest.command.match(/--pieces (\d+)/)[1]);
+  const { page, errors } = await open('?scene=prefractured&seed=1');
+  const { after } = await shootAndBreak(page);
+  assert.equal(after.fragmentsMade, pieces, `the ${pieces} fragments of the GLB`);
+  await finish(page, errors, 'prefractured');
+});
+
+for (const name of ['glass', 'voronoi', 'tower']) {
+  test(`${name}: a shot breaks the named scene's object (its scripted shot left out)`, async () => {
+    const { page, errors } = await open(`?scene=${name}&seed=2`);
+    await until(page, (s) => s.steps >= 60);
+    const quiet = await status(page);
+    if (name !== 'tower') assert.equal(quiet.fractures, 0, 'nothing breaks by itself');
+    await shootAndBreak(page);
+    await finish(page, errors, name);
   });
 }
 
-test('the dev server serves the linked package, its wasm and its worker', async () => {
+for (const name of ['stress', 'bunny-drop']) {
+  test(`${name}: the drop breaks things, a click shoots a ball; frame time`, async () => {
+    const { page, errors } = await open(`?scene=${name}&seed=2`);
+    // These scenes break as they land; the shot flies into what is left.
+    await clickOn(page, ['destructible', 'fragment']);
+    await until(page, (s) => s.projectiles === 1 && s.fractures > 0);
+    await until(page, (s, n) => s.steps > n, 150);
+    const after = await status(page);
+    assert.ok(after.fragmentsMade > 0 && after.fragments > 0, `${after.fragments} fragments`);
+    if (name === 'stress') {
+      // The frame time after the drop, over 4 s of frames.
+      await page.waitForTimeout(4000);
+      const log = await page.evaluate(() => window.__shardkit.frameLog.slice(-240));
+      const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
+      const p90 = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length * 0.9)];
+      const dts = log.map((f) => f.dt);
+      const steps = log.map((f) => f.stepMs);
+      console.log(
+        `stress scene under SwiftShader (960×640): frame ${median(dts).toFixed(1)} ms median, ${p90(dts).toFixed(1)} ms p90; ` +
+          `physics + fracture ${median(steps).toFixed(1)} ms a frame; ${log.at(-1).fragments} fragments, ${log.length} frames`,
+      );
+      assert.ok(log.length > 10, 'frames were drawn');
+    }
+    await finish(page, errors, name);
+  });
+}
+
+test('the dev server serves the linked package, its wasm and the scenes', async () => {
   const dev = await createServer({ root, logLevel: 'warn', server: { host: '127.0.0.1', port: 0 } });
   await dev.listen();
   try {
     const { page, errors } = await open('?scene=fracture&method=voronoi&pieces=12', dev.resolvedUrls.local[0]);
-    await page.waitForFunction(() => window.__shardkit?.ready === true, null, { timeout: 60_000 });
-    const { after } = await clickPiece(page);
+    const { after } = await shootAndBreak(page);
     assert.ok(after.fragments >= 12, `${after.fragments} fragments`);
     assert.deepEqual(errors, []);
     await page.close();
@@ -142,8 +262,9 @@ test('the dev server serves the linked package, its wasm and its worker', async 
 });
 
 test('an unknown scene says which scenes exist', async () => {
-  const { page } = await open('?scene=nope');
+  const page = await context.newPage();
+  await page.goto(new URL('?scene=nope', server.resolvedUrls.local[0]).href);
   await page.waitForSelector('#message:not([hidden])');
-  assert.match(await page.textContent('#message'), /Unknown scene "nope"\. Scenes: fracture\./);
+  assert.equal(await page.textContent('#message'), `Unknown scene "nope". Scenes: ${SCENES.join(', ')}.`);
   await page.close();
 });

@@ -4,6 +4,7 @@
 import '#load-wasm';
 import * as wasm from '../wasm/shardkit_wasm.js';
 import { INSIDE_MATERIAL, ShardkitError, toShardkitError } from './errors.js';
+import { floats, integers, meshArrays, unpack } from './arrays.js';
 import { rawOptions } from './options.js';
 
 export { INSIDE_MATERIAL, ERROR_NAMES, ShardkitError } from './errors.js';
@@ -27,83 +28,6 @@ function call(f) {
   }
 }
 
-function meshError(message) {
-  return new ShardkitError('MeshError', message);
-}
-
-function floats(value, name, required) {
-  if (value === undefined || value === null) {
-    if (required) throw meshError(`${name} is missing`);
-    return undefined;
-  }
-  if (value instanceof Float32Array) return value;
-  if (Array.isArray(value) || (ArrayBuffer.isView(value) && !(value instanceof DataView))) {
-    if (value instanceof BigInt64Array || value instanceof BigUint64Array) {
-      throw meshError(`${name} must hold numbers, not BigInts`);
-    }
-    return Float32Array.from(value);
-  }
-  throw meshError(`${name} must be a Float32Array or an array of numbers`);
-}
-
-function integers(value, name, required) {
-  if (value === undefined || value === null) {
-    if (required) throw meshError(`${name} is missing`);
-    return undefined;
-  }
-  if (value instanceof Uint32Array) return value;
-  if (value instanceof Uint16Array || value instanceof Uint8Array) return Uint32Array.from(value);
-  if (Array.isArray(value) || (ArrayBuffer.isView(value) && !(value instanceof DataView))) {
-    const out = new Uint32Array(value.length);
-    for (let i = 0; i < value.length; i++) {
-      const x = value[i];
-      if (typeof x !== 'number' || !Number.isInteger(x) || x < 0 || x > 0xffffffff) {
-        throw meshError(`${name}[${i}] is ${String(x)}, not an integer from 0 to 4294967295`);
-      }
-      out[i] = x;
-    }
-    return out;
-  }
-  throw meshError(`${name} must be a Uint32Array or an array of integers`);
-}
-
-/** Checks the types of a MeshArrays object; the lengths and values are checked in Rust. */
-function meshArrays(mesh) {
-  if (mesh === null || typeof mesh !== 'object') throw meshError('the mesh must be an object of typed arrays');
-  return {
-    positions: floats(mesh.positions, 'positions', true),
-    normals: floats(mesh.normals, 'normals', false),
-    uvs: floats(mesh.uvs, 'uvs', false),
-    indices: integers(mesh.indices, 'indices', true),
-    materials: integers(mesh.materials, 'materials', false),
-  };
-}
-
-/** Moves every buffer of a wasm PackedMeshes into a plain object and frees it. */
-function unpack(p) {
-  try {
-    return {
-      count: p.count,
-      positions: p.takePositions(),
-      normals: p.hasNormals ? p.takeNormals() : null,
-      uvs: p.hasUvs ? p.takeUvs() : null,
-      indices: p.takeIndices(),
-      groups: p.takeGroups(),
-      vertexOffsets: p.takeVertexOffsets(),
-      indexOffsets: p.takeIndexOffsets(),
-      groupOffsets: p.takeGroupOffsets(),
-      volumes: p.takeVolumes(),
-      centroids: p.takeCentroids(),
-      inertia: p.takeInertia(),
-      ids: p.takeIds(),
-      parents: p.takeParents(),
-      depths: p.takeDepths(),
-    };
-  } finally {
-    p.free();
-  }
-}
-
 /** The buffers of a packed result, for a worker's transfer list. */
 export function transferables(packed) {
   const out = [];
@@ -121,6 +45,10 @@ export class Solid {
   #inner;
 
   constructor(mesh) {
+    if (mesh instanceof wasm.Solid) {
+      this.#inner = mesh;
+      return;
+    }
     const a = meshArrays(mesh);
     this.#inner = call(() => new wasm.Solid(a.positions, a.normals, a.uvs, a.indices, a.materials));
   }
@@ -142,6 +70,21 @@ export class Solid {
   fracture(options) {
     const raw = rawOptions(options);
     return unpack(call(() => this.#solid().fracture(raw)));
+  }
+
+  /**
+   * The part below the plane through `point` with `normal` (the side the normal points
+   * away from), closed by a cap in INSIDE_MATERIAL: a new Solid (the core's plane cut).
+   */
+  cutBelow(point, normal) {
+    const p = floats(point, 'point', true);
+    const n = floats(normal, 'normal', true);
+    return new Solid(call(() => this.#solid().cutBelow(Float64Array.from(p), Float64Array.from(n))));
+  }
+
+  /** The solid's mesh, packed as one mesh (as `fracture` packs fragments). */
+  packed() {
+    return unpack(call(() => this.#solid().mesh()));
   }
 
   dispose() {

@@ -4,11 +4,12 @@
 export const INSIDE_MATERIAL = 0xffffffff;
 
 /** The `name`s of the errors that shardkit throws for bad input. */
-export const ERROR_NAMES = Object.freeze(['MeshError', 'InvariantError', 'FractureError', 'OptionsError']);
+export const ERROR_NAMES = Object.freeze(['MeshError', 'InvariantError', 'FractureError', 'OptionsError', 'WorldError']);
 
 /**
  * An error for bad input: `name` says its kind (`MeshError`, `InvariantError`,
- * `FractureError` or `OptionsError`) and `message` is the Rust error's.
+ * `FractureError`, `OptionsError`, or `WorldError` for a call the destruction world
+ * refuses) and `message` is the Rust error's.
  */
 export class ShardkitError extends Error {
   constructor(name, message) {

@@ -1,5 +1,6 @@
 // shardkit for three.js: fracture BufferGeometries into closed fragments with outside and
-// inside draw groups, on this thread or in a worker.
+// inside draw groups, on this thread or in a worker; and a destruction world (physics)
+// whose objects are Object3Ds.
 import {
   BUILTIN_NAMES,
   MAX_FRAGMENTS,
@@ -26,6 +27,7 @@ export {
 } from './core.js';
 export { geometryToArrays, packedToGeometries, defaultInsideMaterialIndex } from './geometry.js';
 export { ShardkitWorker, WorkerSolid, fractureInWorker } from './worker-client.js';
+export { SCENE_NAMES, World } from './world.js';
 
 function arraysOf(mesh) {
   return mesh?.isBufferGeometry ? geometryToArrays(mesh) : mesh;
@@ -99,6 +101,28 @@ export function builtin(name) {
   const [g] = packedToGeometries(builtinPacked(name), 1);
   g.name = name;
   return g;
+}
+
+/**
+ * The part of a closed geometry below the plane through `point` with `normal` (the side
+ * the normal points away from), closed by a cap in the group `insideMaterialIndex`
+ * (default: one more than the input's largest material): the core's plane cut, for
+ * damaged models made ahead of time.
+ */
+export function cutBelow(geometry, point, normal, { insideMaterialIndex } = {}) {
+  const inside = insideIndexOf({ insideMaterialIndex }, geometry);
+  const solid = new Solid(geometryToArrays(geometry));
+  try {
+    const vec = (v) => (v?.isVector3 ? [v.x, v.y, v.z] : v);
+    const below = solid.cutBelow(vec(point), vec(normal));
+    try {
+      return packedToGeometries(below.packed(), inside)[0];
+    } finally {
+      below.dispose();
+    }
+  } finally {
+    solid.dispose();
+  }
 }
 
 /** The fragment info of a geometry made by `fracture`, or undefined. */

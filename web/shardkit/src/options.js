@@ -21,3 +21,20 @@ export function rawOptions(options) {
     );
   }
 }
+
+/**
+ * A plain-data copy of an options object (world, material, decal style) for the wasm;
+ * undefined for none. `what` names it in errors.
+ */
+export function plainOptions(options, what) {
+  if (options === undefined || options === null) return undefined;
+  if (typeof options === 'boolean') return options;
+  if (typeof options !== 'object' || Array.isArray(options)) {
+    throw new ShardkitError('OptionsError', `${what} must be an object, not ${Array.isArray(options) ? 'an array' : typeof options}`);
+  }
+  try {
+    return structuredClone(options);
+  } catch (e) {
+    throw new ShardkitError('OptionsError', `${what} may hold only numbers, booleans, strings, arrays and objects (${e.message})`);
+  }
+}

@@ -12,6 +12,10 @@ import {
   fragmentInfo,
   inspect,
   prepare,
+  World,
+  SCENE_NAMES,
+  cutBelow,
+  type StepReport,
   type FractureOptions,
   type MeshReport,
   type PackedMeshes,
@@ -56,9 +60,36 @@ try {
   fracture(builtin('cube'));
 } catch (e) {
   if (e instanceof ShardkitError) {
-    const name: 'MeshError' | 'InvariantError' | 'FractureError' | 'OptionsError' = e.name;
+    const name: 'MeshError' | 'InvariantError' | 'FractureError' | 'OptionsError' | 'WorldError' = e.name;
     void name;
   }
+}
+
+async function physics(): Promise<string> {
+  const world = await World.create({ gravity: [0, -9.81, 0], budgets: { maxFragments: 200, removeAfterSleep: false, tiny: 'cull' } });
+  world.addStaticBox({ center: [0, -0.5, 0], halfExtents: new Vector3(10, 0.5, 10) });
+  const id: number = world.add(builtin('bunny'), {
+    position: new Vector3(0, 1, 0),
+    motion: 'fixed',
+    material: { method: 'planar', pieces: 20, axes: { x: true, y: false, z: true }, strength: 500, maxDepth: 1, decals: { size: 0.2 } },
+  });
+  const chipped = cutBelow(new BoxGeometry(), [0.3, 0.3, 0.3], new Vector3(1, 1, 1));
+  world.addDamageable([new BoxGeometry(), chipped], { health: 2, thresholds: [1] });
+  world.addPrefractured(builtin('torus'), fracture(builtin('torus'), { fragmentCount: 8 }));
+  world.spawnProjectile({ origin: [0, 1, 5], velocity: [0, 0, -30], radius: 0.1 });
+  const stop = world.on('fracture', (f) => void f.fragments.map((n: number) => world.get(n)));
+  world.on('added', (e) => {
+    e.object.castShadow = e.kind === 'fragment';
+  });
+  world.breakAt(id, [0, 1, 0]);
+  const r: StepReport = world.step();
+  const reports: StepReport[] = world.advance(1 / 30);
+  stop();
+  const scene = await World.scene(SCENE_NAMES[0], { seed: 2, scripted: false });
+  scene.dispose();
+  // @ts-expect-error: not a method
+  world.add(builtin('cube'), { material: { method: 'shatter' } });
+  return world.stateHash() + r.fragments + reports.length;
 }
 
 // @ts-expect-error: not a method
@@ -66,4 +97,4 @@ fracture(builtin('cube'), { fractureMethod: 'shatter' });
 // @ts-expect-error: unknown option
 fracture(builtin('cube'), { fragmentcount: 3 });
 
-void [volume, report, ids, inside, inWorker];
+void [volume, report, ids, inside, inWorker, physics];

@@ -1,0 +1,24 @@
+// The named scenes of crates/shardkit-rapier/src/scenes.rs (shared with its tests, the
+// benchmarks and `shardkit scene`), as demo scenes: the same objects and materials, the
+// seed from the panel. Their scripted shots are left out unless `?scripted=1`, so that
+// the click is the impact.
+const PANEL_NOTE = 'Objects and materials: the named scene in crates/shardkit-rapier/src/scenes.rs.';
+
+/** A demo scene for the named scene `name`, drawn with `look(materials)`. */
+export function named(name, title, view, look) {
+  return {
+    title,
+    view,
+    fields: [],
+    fieldsNote: PANEL_NOTE,
+    async build({ World, materials, seed, params }) {
+      return World.scene(name, { seed, scripted: params.get('scripted') === '1', materials: { ...look(materials), static: materials.floor, projectile: materials.projectile, decal: materials.decal } });
+    },
+  };
+}
+
+export const glass = named('glass-pane', 'Glass pane', { eye: [0.6, 1.4, 3], target: [0, 1.2, 0] }, (m) => ({ outside: m.glass, inside: m.insideGlass }));
+export const voronoi = named('wall-shot', '3D Voronoi wall', { eye: [1.5, 1.6, 6], target: [0, 1, 0] }, (m) => ({ outside: m.concrete, inside: m.inside }));
+export const tower = named('tower', 'Tower', { eye: [2.5, 2.2, 5.5], target: [0, 1.4, 0] }, (m) => ({ outside: m.wood, inside: m.insideWood }));
+export const stress = named('stress', 'Stress', { eye: [3.5, 3.5, 6], target: [0, 0.4, 0] }, (m) => ({ outside: m.stone, inside: m.inside }));
+export const bunnyDrop = named('bunny-drop', 'Bunny drop', { eye: [2, 2.2, 5.5], target: [0, 1.4, 0] }, (m) => ({ outside: m.stone, inside: m.inside }));
