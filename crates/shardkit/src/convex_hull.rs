@@ -1,6 +1,7 @@
 //! Convex hulls and approximate convex decompositions of meshes, for collision shapes.
 //!
-//! **Hull.** [`convex_hull`] first drops the points strictly inside the polytope of the
+//! **Hull.** Without a point budget, [`convex_hull`] first drops the points strictly
+//! inside the polytope of the
 //! extreme points along 26 directions (S. G. Akl and G. T. Toussaint, "A fast convex
 //! hull algorithm", Information Processing Letters 7(5), 1978), then hulls the rest
 //! with parry3d's quickhull (`parry3d::transformation::try_convex_hull`; C. B. Barber,
@@ -15,8 +16,10 @@
 //! quickhull instead: the same algorithm with every visibility test an exact
 //! `orient3d`, so that it is convex, closed and contains every point, always.
 //!
-//! **Decimation.** A hull with more than `max_points` vertices is built by the exact
-//! quickhull, stopped when it has `max_points` vertices: it starts from four affinely
+//! **Decimation.** With `max_points` below the number of points, the hull is built by
+//! the exact quickhull on every point (no prefilter: it would test each point against
+//! every face of the extremes' polytope, the larger part of the work on a fragment),
+//! stopped when it has `max_points` vertices: it starts from four affinely
 //! independent points (so it is never flat), adds the extreme point along each of 26
 //! fixed directions (the 6 axes, the 8 cube corners, the 12 face diagonals; ties to the
 //! point farthest from the bounds' centre, then to the lowest index), then, greedily,
@@ -846,6 +849,17 @@ fn hull_with_path(pf: &[[f32; 3]], max_points: usize) -> Result<(ConvexHull, Hul
     let p: Vec<[f64; 3]> = pf.iter().map(|&q| to_f64(q)).collect();
     let t = initial_tetrahedron(&p)?;
     let extremes = extreme_points(&p);
+    let budget = max_points.max(4);
+    if budget < p.len() {
+        // A budget: the exact quickhull on every point, with no prefilter. Its first
+        // steps insert the extremes, after which the points the prefilter would drop are
+        // inside and never chosen, so the hull is the same; but each point meets only
+        // the faces its conflicts lead to, where the prefilter tests it against every
+        // face of the extremes' polytope (about 50), several times the work on a
+        // fragment of a few hundred points.
+        let all: Vec<usize> = (0..p.len()).collect();
+        return Ok(exact_quickhull(pf, &p, t, &extremes, &all, budget));
+    }
 
     // Akl–Toussaint: drop the points inside the polytope of the extremes.
     let mut seeds: Vec<usize> = t.iter().chain(extremes.iter()).copied().collect();
@@ -872,7 +886,6 @@ fn hull_with_path(pf: &[[f32; 3]], max_points: usize) -> Result<(ConvexHull, Hul
     }
     let candidates: Vec<usize> = (0..p.len()).filter(|&i| keep[i]).collect();
 
-    let budget = max_points.max(4);
     // parry's hull, where it cannot need decimating and passes the exact check.
     if candidates.len() <= budget {
         if let Some(tris) = parry_hull(pf, &candidates) {
@@ -882,10 +895,21 @@ fn hull_with_path(pf: &[[f32; 3]], max_points: usize) -> Result<(ConvexHull, Hul
             }
         }
     }
-    // Else the exact quickhull: the extremes first, then the farthest points, until
-    // every point is inside or the budget is reached.
-    let mut qh = Quickhull::new(&p, t, &candidates);
-    for &e in &extremes {
+    Ok(exact_quickhull(pf, &p, t, &extremes, &candidates, budget))
+}
+
+/// The exact quickhull of `p[ids]` from the tetrahedron `t`: the extremes first, then the
+/// farthest points, until every point is inside or the polytope has `budget` vertices.
+fn exact_quickhull(
+    pf: &[[f32; 3]],
+    p: &[[f64; 3]],
+    t: [usize; 4],
+    extremes: &[usize],
+    ids: &[usize],
+    budget: usize,
+) -> (ConvexHull, HullPath) {
+    let mut qh = Quickhull::new(p, t, ids);
+    for &e in extremes {
         if qh.vertex_count >= budget {
             break;
         }
@@ -897,7 +921,7 @@ fn hull_with_path(pf: &[[f32; 3]], max_points: usize) -> Result<(ConvexHull, Hul
     } else {
         HullPath::Decimated
     };
-    Ok((pack(pf, &qh.triangles()), path))
+    (pack(pf, &qh.triangles()), path)
 }
 
 #[cfg(test)]
