@@ -99,6 +99,10 @@ async function assertNotBlank(page) {
 
 async function finish(page, errors, name) {
   await assertNotBlank(page);
+  // The HUD redraws four times a second: wait for the redraw after the fracture.
+  await page
+    .waitForFunction(() => /fracture\s+[\d.]+ ms/.test(document.getElementById('hud').textContent), null, { timeout: 10_000 })
+    .catch(() => {});
   const hud = await page.textContent('#hud');
   assert.match(hud, /frame\s+[\d.]+ ms/);
   assert.match(hud, /fracture\s+[\d.]+ ms/);
