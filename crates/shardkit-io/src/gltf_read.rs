@@ -70,6 +70,22 @@ fn parse_error(path: &Path, e: gltf::Error) -> ReadError {
 }
 
 fn read_bytes(path: &Path, bytes: &[u8]) -> Result<Scene, ReadError> {
+    // gltf 1.4.1 subtracts the 12-byte header from the GLB's declared length unchecked
+    // (an overflow panic in debug builds): refuse a shorter length first (issue 7, found
+    // by fuzzing; a panic must not be the way bad input is refused).
+    if let Some(length) = bytes
+        .strip_prefix(b"glTF")
+        .and_then(|rest| rest.get(4..8))
+        .map(|l| u32::from_le_bytes([l[0], l[1], l[2], l[3]]))
+    {
+        if length < 12 {
+            return Err(ReadError::invalid(
+                path,
+                "GLB header",
+                format!("its length {length} is less than the header's 12 bytes"),
+            ));
+        }
+    }
     let unchecked =
         gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| parse_error(path, e))?;
     // gltf-json 1.4.1's validation indexes each POSITION accessor unchecked: check first.

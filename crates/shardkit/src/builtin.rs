@@ -6,6 +6,7 @@
 //! and carries unit normals, UVs and material 0 on every triangle. Seams (vertices that
 //! share a position but not a normal or UV) are welded into one point by [`Mesh`].
 
+use crate::math;
 use crate::mesh::{Mesh, MeshBuffers, MeshError};
 use std::f64::consts::PI;
 use std::fmt;
@@ -203,11 +204,11 @@ pub fn uv_sphere(radius: f32, segments: u32, rings: u32) -> Mesh {
     let first_ring = b.positions.len() as u32;
     for i in 1..rings {
         let theta = PI * i as f64 / rings as f64;
-        let (st, ct) = theta.sin_cos();
+        let (st, ct) = math::sin_cos(theta);
         for j in 0..=segments {
             // `j % segments` makes the seam column bit-identical to column 0.
             let phi = 2.0 * PI * (j % segments) as f64 / segments as f64;
-            let (sp, cp) = phi.sin_cos();
+            let (sp, cp) = math::sin_cos(phi);
             let n = [st * cp, ct, -st * sp];
             let uv = [j as f32 / segments as f32, 1.0 - i as f32 / rings as f32];
             b.vertex(f32_of(n.map(|c| c * r)), f32_of(n), uv);
@@ -266,10 +267,10 @@ pub fn torus(major: f32, minor: f32, segments: u32, sides: u32) -> Mesh {
     let mut b = Builder::default();
     for j in 0..=segments {
         let phi = 2.0 * PI * (j % segments) as f64 / segments as f64;
-        let (sp, cp) = phi.sin_cos();
+        let (sp, cp) = math::sin_cos(phi);
         for k in 0..=sides {
             let psi = 2.0 * PI * (k % sides) as f64 / sides as f64;
-            let (ss, cs) = psi.sin_cos();
+            let (ss, cs) = math::sin_cos(psi);
             let ring = big + small * cs;
             let p = [ring * cp, small * ss, -ring * sp];
             let n = [cs * cp, ss, -cs * sp];

@@ -35,6 +35,7 @@
 //! approach for 3D mesh approximate convex decomposition", ICIP 2009) and hulls, as
 //! above, the mesh surface clipped to each part's voxels.
 
+use crate::math;
 use crate::mesh::{weld_points, FastMap, Mesh, MeshError};
 use crate::predicates::{self, PlaneSide, Sign};
 use parry3d::math::Vec3;
@@ -759,7 +760,7 @@ fn verify_hull(p: &[[f64; 3]], tris: &[[u32; 3]], ids: &[usize], o: [f64; 3]) ->
         let (la, lb, lc) = (dot(a, a).sqrt(), dot(b, b).sqrt(), dot(c, c).sqrt());
         let num = dot(a, cross(b, c));
         let den = la * lb * lc + dot(a, b) * lc + dot(a, c) * lb + dot(b, c) * la;
-        solid += 2.0 * num.atan2(den);
+        solid += 2.0 * math::atan2(num, den);
     }
     let winding = solid / (4.0 * std::f64::consts::PI);
     if (winding - 1.0).abs() >= 0.25 || winding.is_nan() {

@@ -9,6 +9,7 @@
 //! from its position across the box. Which side of a box plane a vertex lies on is
 //! decided exactly (by [`Plane::side`]); only the new vertices' positions are rounded.
 
+use crate::math;
 use crate::mesh::Mesh;
 use crate::plane::{cross, dot, scale, sub, Plane};
 use crate::predicates::Sign;
@@ -144,7 +145,7 @@ pub fn project_decal(mesh: &Mesh, options: &DecalOptions) -> Result<Decal, Decal
     };
     let t0 = normalize(cross(seed, n)).ok_or(DecalError::Degenerate)?;
     let b0 = cross(n, t0);
-    let (s, c) = o.rotation.sin_cos();
+    let (s, c) = math::sin_cos(o.rotation);
     let t = [0, 1, 2].map(|k| c * t0[k] + s * b0[k]);
     let b = cross(n, t);
     let half = [o.size[0] * 0.5, o.size[1] * 0.5, o.depth * 0.5];
@@ -157,7 +158,7 @@ pub fn project_decal(mesh: &Mesh, options: &DecalOptions) -> Result<Decal, Decal
         planes
             .push(Plane::new(at(axis, h), scale(axis, -1.0)).map_err(|_| DecalError::Degenerate)?);
     }
-    let cos_max = o.max_angle.cos();
+    let cos_max = math::cos(o.max_angle);
     let reach = (half[0] * half[0] + half[1] * half[1] + half[2] * half[2]).sqrt();
     let mut decal = Decal::default();
     let mut poly: Vec<ClipVertex> = Vec::with_capacity(12);

@@ -17,6 +17,7 @@
 
 use crate::fragment::{FractureError, Fragment, Lineage, SplitMix64};
 use crate::mass_properties::mass_properties;
+use crate::math;
 use crate::mesh::Mesh;
 use crate::plane::{cross, dot, norm, scale};
 use crate::plane_split::CapOptions;
@@ -103,7 +104,7 @@ impl GlassPattern {
         let mut rng = SplitMix64::new(seed, 0x91a55);
         let mut points = vec![[0.0, 0.0]];
         let tau = std::f64::consts::TAU;
-        let radius = |k: f64| (k / rings as f64).powf(growth);
+        let radius = |k: f64| math::powf(k / rings as f64, growth);
         for k in 1..=rings {
             let r = radius(k as f64);
             let dr = r - radius(k as f64 - 1.0);
@@ -112,13 +113,15 @@ impl GlassPattern {
             for j in 0..rays {
                 let a = tau * (j as f64 + turn + jitter * rng.signed()) / rays as f64;
                 let rr = r + jitter * dr * rng.signed();
-                points.push([rr * a.cos(), rr * a.sin()]);
+                let (s, c) = math::sin_cos(a);
+                points.push([rr * c, rr * s]);
             }
         }
         let outer = rays.div_ceil(2).max(3);
         for j in 0..outer {
             let a = tau * (j as f64 + 0.5 * rng.signed()) / outer as f64;
-            points.push([1.6 * a.cos(), 1.6 * a.sin()]);
+            let (s, c) = math::sin_cos(a);
+            points.push([1.6 * c, 1.6 * s]);
         }
         Ok(GlassPattern { points })
     }
@@ -223,7 +226,7 @@ pub fn glass_sites(
     let u = cross(e, n);
     let u = scale(u, 1.0 / norm(u));
     let v = cross(n, u);
-    let (s, c) = options.rotation.sin_cos();
+    let (s, c) = math::sin_cos(options.rotation);
     let (u, v) = (
         [0, 1, 2].map(|i| c * u[i] + s * v[i]),
         [0, 1, 2].map(|i| c * v[i] - s * u[i]),

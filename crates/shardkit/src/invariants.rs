@@ -49,6 +49,17 @@ pub enum InvariantError {
         /// The second triangle.
         second: usize,
     },
+    /// A closed component lies in one plane (a triangle and its reverse, say): it
+    /// encloses no volume, and a cut through it cannot make closed pieces.
+    FlatComponent {
+        /// A triangle of the component.
+        triangle: usize,
+    },
+    /// The closed mesh's signed volume is not positive: its faces point inward.
+    InsideOut {
+        /// The signed volume.
+        volume: f64,
+    },
     /// The pieces' volumes do not add up to the expected volume.
     VolumeMismatch {
         /// The expected volume.
@@ -80,6 +91,14 @@ impl fmt::Display for InvariantError {
             InvariantError::SelfIntersection { first, second } => {
                 write!(f, "triangles {first} and {second} pass through each other")
             }
+            InvariantError::FlatComponent { triangle } => write!(
+                f,
+                "the component of triangle {triangle} is flat: it encloses no volume"
+            ),
+            InvariantError::InsideOut { volume } => write!(
+                f,
+                "the mesh is inside out: its volume {volume} is not positive (its faces point inward)"
+            ),
             InvariantError::VolumeMismatch { expected, found } => {
                 write!(
                     f,
@@ -156,6 +175,46 @@ pub fn check_degenerate(mesh: &Mesh) -> Result<(), InvariantError> {
     match (0..mesh.triangles.len()).find(|&t| is_degenerate(mesh, t)) {
         Some(triangle) => Err(InvariantError::DegenerateTriangle { triangle }),
         None => Ok(()),
+    }
+}
+
+/// Checks that a closed mesh bounds a volume, faces outward: no component is flat (all
+/// its points in one plane, judged exactly), and the signed volume is positive. A
+/// component of negative volume is allowed (a cavity inside another); only the total
+/// must be positive. Degenerate triangles are skipped as planes (see
+/// [`check_degenerate`]).
+pub fn check_outward(mesh: &Mesh) -> Result<(), InvariantError> {
+    let (component, count) = triangle_components(mesh);
+    let corners =
+        |t: usize| mesh.triangles[t].map(|v| mesh.positions[v as usize].map(|c| c as f64));
+    // Per component: a non-degenerate triangle as its plane, and whether a point is off it.
+    let mut base: Vec<Option<[[f64; 3]; 3]>> = vec![None; count];
+    let mut first = vec![usize::MAX; count];
+    let mut spans = vec![false; count];
+    for (t, &c) in component.iter().enumerate() {
+        let c = c as usize;
+        first[c] = first[c].min(t);
+        if spans[c] {
+            continue;
+        }
+        match base[c] {
+            None if !is_degenerate(mesh, t) => base[c] = Some(corners(t)),
+            None => {}
+            Some([a, b, d]) => {
+                spans[c] = corners(t)
+                    .iter()
+                    .any(|&q| predicates::orient3d(a, b, d, q) != predicates::Sign::Zero);
+            }
+        }
+    }
+    if let Some(c) = (0..count).find(|&c| !spans[c]) {
+        return Err(InvariantError::FlatComponent { triangle: first[c] });
+    }
+    let v = volume(mesh);
+    if v > 0.0 {
+        Ok(())
+    } else {
+        Err(InvariantError::InsideOut { volume: v })
     }
 }
 

@@ -39,10 +39,12 @@ mod convex_hull;
 mod decal;
 mod fracture;
 mod fragment;
+mod fragment_hash;
 mod glass_fracture;
 mod invariants;
 mod islands;
 mod mass_properties;
+mod math;
 mod mesh;
 mod planar_fracture;
 mod plane;
@@ -66,12 +68,13 @@ pub use convex_hull::{
 pub use decal::{project_decal, Decal, DecalError, DecalOptions};
 pub use fracture::{fracture, Method};
 pub use fragment::{BreakPolicy, FractureError, Fragment, ROOT_ID};
+pub use fragment_hash::fragments_hash;
 pub use glass_fracture::{
     fracture_glass, glass_sites, pane_normal, GlassOptions, GlassPattern, PatternOptions,
 };
 pub use invariants::{
-    check_closed, check_degenerate, check_self_intersections, check_volume, inspect, is_degenerate,
-    InvariantError, MeshReport,
+    check_closed, check_degenerate, check_outward, check_self_intersections, check_volume, inspect,
+    is_degenerate, InvariantError, MeshReport,
 };
 pub use islands::{split_islands, triangle_components};
 pub use mass_properties::{mass_properties, volume, MassProperties};

@@ -173,7 +173,11 @@ fn cut_piece(piece: &Piece, options: &PlanarOptions, cut: &CutOptions) -> CutRes
                     return Ok(Some(out));
                 }
             }
-            Err(CutError::SelfIntersecting { .. }) => continue,
+            Err(
+                CutError::SelfIntersecting { .. }
+                | CutError::Unrepresentable { .. }
+                | CutError::DegenerateCap { .. },
+            ) => continue,
             Err(e) => return Err(e),
         }
     }

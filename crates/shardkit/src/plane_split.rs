@@ -92,6 +92,15 @@ pub enum CutError {
         /// A point on the plane where the loops cross.
         near: [f64; 3],
     },
+    /// The cut cannot make closed pieces near `near`: it passes within `f32` resolution
+    /// of so many points (a mesh a few ulps across, or coordinates spanning dozens of
+    /// orders of magnitude) that rounding its vertices would leave a piece open,
+    /// non-manifold or flat there, or exactly through points where the surface touches or
+    /// passes through itself. A slightly different plane may avoid it.
+    Unrepresentable {
+        /// A point of the piece where it would not close.
+        near: [f64; 3],
+    },
     /// Two cap points coincide in the plane, so the cap would leave a crack there.
     DegenerateCap {
         /// The point left out (a point id as in `OpenBoundary`).
@@ -116,6 +125,11 @@ impl fmt::Display for CutError {
             CutError::SelfIntersecting { near } => write!(
                 f,
                 "the mesh passes through itself where the cut crosses it, near {near:?}"
+            ),
+            CutError::Unrepresentable { near } => write!(
+                f,
+                "the cut cannot make closed pieces near {near:?}: points lie within f32 \
+                 resolution of the plane, or on it where the surface touches itself"
             ),
             CutError::DegenerateCap { point } => {
                 write!(f, "cap point {point} coincides with another in the plane")
@@ -411,6 +425,9 @@ struct SideBuilder {
     point_remap: Vec<u32>,
     /// Directed boundary segments of the cap (global point ids).
     segments: Vec<[u32; 2]>,
+    /// A corner of a part of a split triangle that rounding to `f32` made flat (three
+    /// distinct points on one line), if any.
+    flat: Option<[f32; 3]>,
 }
 
 impl SideBuilder {
@@ -434,6 +451,7 @@ impl SideBuilder {
             held,
             point_remap: vec![u32::MAX; mesh.point_count as usize],
             segments: Vec::new(),
+            flat: None,
         }
     }
 
@@ -504,6 +522,12 @@ impl SideBuilder {
         let p = t.map(|v| self.parts.points[v as usize]);
         if p[0] == p[1] || p[1] == p[2] || p[2] == p[0] {
             return;
+        }
+        if self.flat.is_none() {
+            let q = t.map(|v| to64(self.parts.positions[v as usize]));
+            if predicates::collinear3d(q[0], q[1], q[2]) {
+                self.flat = Some(self.parts.positions[t[0] as usize]);
+            }
         }
         self.parts.triangles.push(t);
         self.parts.materials.push(material);
@@ -618,8 +642,9 @@ fn assign(mesh: &Mesh, plane: &Plane, vs: &[i8]) -> (SideBuilder, SideBuilder, V
 /// # Errors
 /// [`CutError`] when the cut's boundary does not close (open or non-manifold input along
 /// the cut) or its cap cannot be triangulated. The pieces are closed whenever the input is
-/// closed, consistently oriented, edge-manifold and free of degenerate triangles (see
-/// [`crate::check_closed`]).
+/// closed, consistently oriented, edge-manifold, free of degenerate triangles and outward
+/// with no flat component (see [`crate::check_closed`] and [`crate::check_outward`]; a
+/// [`crate::Solid`] is all of these).
 pub fn plane_split(mesh: &Mesh, plane: &Plane, options: &CutOptions) -> Result<Split, CutError> {
     plane_split_traced(mesh, plane, options).map(|(split, _)| split)
 }
@@ -848,6 +873,15 @@ pub(crate) fn plane_split_traced(
         }
     }
 
+    // A part of a split triangle that rounding made flat (a cut vertex rounded onto the
+    // line of two corners) would be a zero-area face: refuse the cut, unless the input
+    // had zero-area faces of its own (issue 7: found by fuzzing).
+    if let Some(at) = below.flat.or(above.flat) {
+        if crate::invariants::check_degenerate(mesh).is_ok() {
+            return Err(CutError::Unrepresentable { near: to64(at) });
+        }
+    }
+
     if let Some(cap) = options.caps {
         // Input points on the cap lie on the plane: find a vertex of each (rare).
         let mut on_vertex: FastMap<u32, u32> = FastMap::default();
@@ -896,17 +930,79 @@ pub(crate) fn plane_split_traced(
         below: finish(below),
         above: finish(above),
     };
-    // A valid input must give closed pieces: anything else is a bug here.
+    // Snapping points onto the plane and merging needles move them by a few f32 ulps.
+    // Where many points lie that close to the plane (a mesh a few ulps across, or
+    // coordinates spanning 10^70), that can fold a piece: such a cut of a closed input is
+    // refused, so that no caller gets an open or non-manifold piece. (Issue 7: found by
+    // fuzzing; checked only on these rare paths.)
+    // Points exactly on the plane of a mesh that passes through itself there can make an
+    // edge of four faces too. The pieces of a mesh only a few thousand ulps across
+    // (`coarse`, where cuts snap) are checked in full: there rounding can also flatten a
+    // piece or one of its faces.
+    if (snapped || merged || on_plane) && options.caps.is_some() {
+        let coarse = is_coarse(mesh);
+        let mut valid_input = None;
+        for piece in [&split.below, &split.above].into_iter().flatten() {
+            let mut bad = crate::invariants::check_closed(piece).err();
+            if coarse && bad.is_none() {
+                bad = crate::invariants::check_degenerate(piece)
+                    .and_then(|()| crate::invariants::check_outward(piece))
+                    .err();
+            }
+            if let Some(e) = bad {
+                let valid = *valid_input.get_or_insert_with(|| {
+                    crate::invariants::check_closed(mesh).is_ok()
+                        && (!coarse
+                            || crate::invariants::check_degenerate(mesh)
+                                .and_then(|()| crate::invariants::check_outward(mesh))
+                                .is_ok())
+                });
+                if valid {
+                    return Err(CutError::Unrepresentable {
+                        near: edge_position(piece, &e),
+                    });
+                }
+            }
+        }
+    }
+    // A valid input (a solid's mesh) must give closed pieces: anything else is a bug here.
     #[cfg(debug_assertions)]
     if options.caps.is_some()
         && crate::invariants::check_closed(mesh).is_ok()
         && crate::invariants::check_degenerate(mesh).is_ok()
+        && crate::invariants::check_outward(mesh).is_ok()
     {
         for piece in [&split.below, &split.above].into_iter().flatten() {
             debug_assert_eq!(crate::invariants::check_closed(piece), Ok(()));
         }
     }
     Ok((split, trace))
+}
+
+/// Whether the mesh spans fewer than 2^12 `f32` ulps of its largest coordinate: there
+/// rounding cut vertices moves them by a noticeable share of the mesh.
+fn is_coarse(mesh: &Mesh) -> bool {
+    let (lo, hi) = mesh.bounds();
+    let big = lo.iter().chain(&hi).fold(0.0f32, |m, &c| m.max(c.abs()));
+    let extent = (0..3).fold(0.0f32, |m, k| m.max(hi[k] - lo[k]));
+    extent < 4096.0 * f32::EPSILON * big
+}
+
+/// The position of the first point of the edge that `error` names in `piece`.
+fn edge_position(piece: &Mesh, error: &crate::invariants::InvariantError) -> [f64; 3] {
+    use crate::invariants::InvariantError as E;
+    let v = match *error {
+        E::OpenEdge { a, .. }
+        | E::NonManifoldEdge { a, .. }
+        | E::InconsistentOrientation { a, .. } => {
+            piece.points.iter().position(|&p| p == a).unwrap_or(0)
+        }
+        E::DegenerateTriangle { triangle } | E::FlatComponent { triangle } => {
+            piece.triangles[triangle][0] as usize
+        }
+        _ => 0,
+    };
+    to64(piece.positions[v])
 }
 
 /// A triangulated cap: its points (global ids, sorted) and its triangles as indices into
@@ -980,6 +1076,31 @@ fn triangulate_cap(
     }
     if let Some(i) = used.iter().position(|&u| !u) {
         return Err(CutError::DegenerateCap { point: ids[i] });
+    }
+    // Every segment must be an edge of the cap (counter-clockwise triangles on its left),
+    // or the piece would open there. A segment is split only where another loop's point
+    // lies on it in the plane: the surface touches itself along the cut, its inside is
+    // not defined there (issue 7: found by fuzzing self-intersecting meshes).
+    let mut edges: FastMap<u64, ()> = FastMap::default();
+    edges.reserve(tris.len() * 3);
+    for t in &tris {
+        for k in 0..3 {
+            edges.insert(((t[k] as u64) << 32) | t[(k + 1) % 3] as u64, ());
+        }
+    }
+    if let Some(i) = local
+        .iter()
+        .position(|s| !edges.contains_key(&(((s[0] as u64) << 32) | s[1] as u64)))
+    {
+        return Err(CutError::SelfIntersecting { near: at(&[i]) });
+    }
+    // Cap points are cut vertices rounded to f32, a little off the plane: three that are
+    // not collinear in the plane's 2D frame may be collinear in 3D, a zero-area face.
+    for t in &tris {
+        let [a, b, c] = t.map(|v| to64(point_pos(ids[v as usize])));
+        if predicates::collinear3d(a, b, c) {
+            return Err(CutError::Unrepresentable { near: a });
+        }
     }
     Ok(Cap { ids, tris })
 }

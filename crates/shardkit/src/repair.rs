@@ -6,12 +6,14 @@
 //! duplicate triangles, then closes every hole of at most `max_hole_edges` edges: the
 //! hole's loop is projected on its Newell plane and triangulated by the constrained
 //! Delaunay triangulation, or, if that projection folds over, fanned from its centroid.
-//! It never moves an existing vertex, and drops vertices that no triangle uses.
+//! A hole whose fill would have a zero-area triangle (a collinear loop) is left open. It
+//! never moves an existing vertex, and drops vertices that no triangle uses.
 
 use crate::cdt;
 use crate::invariants::is_degenerate;
 use crate::mesh::{FastMap, Mesh, MeshParts};
 use crate::plane::{cross, dot, norm, scale, sub};
+use crate::predicates;
 use std::collections::HashSet;
 use std::fmt;
 
@@ -215,28 +217,40 @@ fn close_holes(mesh: &Mesh, max_edges: usize, mut report: RepairReport) -> (Mesh
             [0.0, 0.0, 1.0]
         };
         let nf = normal.map(|c| c as f32);
-        // One new vertex per loop point, carrying the fill's normal.
+        // The fill as triangles of loop positions (0..n) and, for a fan, the centroid (n).
+        let n = fill.len() as u32;
+        let centre32 = centre.map(|x| x as f32);
+        let (tris, fan) = match triangulate_hole(&fill, normal, centre, &pos) {
+            Some(t) => (t, false),
+            None => ((0..n).map(|i| [i, (i + 1) % n, n]).collect(), true),
+        };
+        // A hole whose fill would have a zero-area triangle (its loop is collinear, as a
+        // T-junction's crack is) stays open rather than gain a degenerate face.
+        let corner = |i: u32| {
+            if i == n {
+                centre32.map(|c| c as f64)
+            } else {
+                pos(fill[i as usize])
+            }
+        };
+        if tris
+            .iter()
+            .any(|t| predicates::collinear3d(corner(t[0]), corner(t[1]), corner(t[2])))
+        {
+            report.holes_left += 1;
+            continue;
+        }
+        // One new vertex per loop point (and the centroid of a fan), with the fill's normal.
         let first = parts.positions.len() as u32;
         for &p in &fill {
             parts.push_vertex(mesh.positions[rep[p as usize] as usize], nf, [0.0, 0.0], p);
         }
-        let tris = triangulate_hole(&fill, normal, centre, &pos);
-        let tris = match tris {
-            Some(t) => t
-                .into_iter()
-                .map(|t| t.map(|i| first + i))
-                .collect::<Vec<_>>(),
-            None => {
-                // Fan from a new centroid point.
-                let c = first + fill.len() as u32;
-                let cpt = parts.point_count;
-                parts.point_count += 1;
-                parts.push_vertex(centre.map(|x| x as f32), nf, [0.0, 0.0], cpt);
-                (0..fill.len() as u32)
-                    .map(|i| [first + i, first + (i + 1) % fill.len() as u32, c])
-                    .collect()
-            }
-        };
+        if fan {
+            let cpt = parts.point_count;
+            parts.point_count += 1;
+            parts.push_vertex(centre32, nf, [0.0, 0.0], cpt);
+        }
+        let tris: Vec<[u32; 3]> = tris.into_iter().map(|t| t.map(|i| first + i)).collect();
         report.triangles_added += tris.len();
         for t in tris {
             parts.triangles.push(t);

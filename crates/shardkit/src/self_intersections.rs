@@ -8,6 +8,7 @@
 //! `pq·ca` have one sign). Coplanar overlaps and triangles that share a point are not
 //! reported.
 
+use crate::math;
 use crate::mesh::{FastMap, Mesh};
 use crate::predicates::{orient3d, Sign};
 
@@ -47,9 +48,7 @@ pub fn self_intersections(mesh: &Mesh, limit: usize) -> Vec<[u32; 2]> {
     let (lo, hi) = mesh.bounds();
     let ext = [0, 1, 2].map(|k| (hi[k] - lo[k]) as f64);
     let vol = ext.iter().map(|e| e.max(1e-30)).product::<f64>();
-    let cell = (vol / n as f64)
-        .cbrt()
-        .max(ext.iter().fold(0.0f64, |m, &e| m.max(e)) / 1024.0);
+    let cell = math::cbrt(vol / n as f64).max(ext.iter().fold(0.0f64, |m, &e| m.max(e)) / 1024.0);
     let dims = ext.map(|e| ((e / cell).floor() as usize + 1).min(1024));
     let key = |i: usize, j: usize, k: usize| ((i * dims[1] + j) * dims[2] + k) as u64;
     let cell_of = |x: f32, k: usize| -> usize {

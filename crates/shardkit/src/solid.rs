@@ -1,11 +1,12 @@
 //! A mesh checked once to bound a solid, so that it can be broken again and again
 //! without checking it each time.
 
-use crate::invariants::{check_closed, check_degenerate, InvariantError};
+use crate::invariants::{check_closed, check_degenerate, check_outward, InvariantError};
 use crate::mesh::Mesh;
 
-/// A closed, consistently oriented, edge-manifold mesh without degenerate triangles: the
-/// input that fracture needs. Checking costs a pass with a hash map over every edge, so
+/// A closed, consistently oriented, edge-manifold mesh without degenerate triangles that
+/// bounds a volume with its faces outward (no flat component): the input that fracture
+/// needs. Checking costs a pass with a hash map over every edge, so
 /// it is done once, when the `Solid` is made (at asset load, not in the frame that breaks
 /// it); fragments come out as `Solid`s already, since cuts keep these invariants.
 #[derive(Clone, Debug, PartialEq)]
@@ -14,10 +15,12 @@ pub struct Solid {
 }
 
 impl Solid {
-    /// Checks `mesh` ([`check_closed`], [`check_degenerate`]) and wraps it.
+    /// Checks `mesh` ([`check_closed`], [`check_degenerate`], [`check_outward`]) and wraps
+    /// it.
     pub fn new(mesh: Mesh) -> Result<Solid, InvariantError> {
         check_closed(&mesh)?;
         check_degenerate(&mesh)?;
+        check_outward(&mesh)?;
         Ok(Solid { mesh })
     }
 

@@ -28,7 +28,8 @@
 //!
 //! # Self-intersecting input
 //! A cut through a place where the surface passes through itself fails
-//! ([`CutError::SelfIntersecting`]). A slab plane that meets one is moved outward (doubling its margin, up to 128 times); a cell
+//! ([`CutError::SelfIntersecting`]), as does one that passes within `f32` resolution of
+//! too many points ([`CutError::Unrepresentable`], [`CutError::DegenerateCap`]). A slab plane that meets one is moved outward (doubling its margin, up to 128 times); a cell
 //! face's plane is moved along its normal for both of its cells (by at most `8e-4` of the
 //! mesh's size: less than the margin, so the slabs still hold their cells) and the fracture
 //! is made again, up to four times.
@@ -39,6 +40,7 @@
 
 use crate::fragment::{FractureError, Fragment, Lineage, SplitMix64};
 use crate::islands::into_islands;
+use crate::math;
 use crate::mesh::{FastMap, Mesh};
 use crate::plane::Plane;
 use crate::plane_split::{plane_split, CapOptions, CutError, CutOptions};
@@ -174,7 +176,7 @@ fn draw_sites(
             let e = (1.0 + falloff) / 3.0;
             Ok(draw(*count, inside, || {
                 let d = rng.in_ball([true; 3], true);
-                let r = radius * rng.unit().powf(e);
+                let r = radius * math::powf(rng.unit(), e);
                 [0, 1, 2].map(|k| point[k] + d[k] * r)
             }))
         }
@@ -226,6 +228,13 @@ pub(crate) fn voronoi_fragments(
         ));
     }
     let meshes = voronoi_pieces(solid.mesh(), &sites, inside, options.caps, options.parallel)?;
+    if meshes.is_empty() {
+        // A mesh a few f32 ulps across: every cell's clip rounds away (issue 7: found by
+        // fuzzing). Say so rather than return no fragments at all.
+        return Err(FractureError::Cut(CutError::Unrepresentable {
+            near: sites[0],
+        }));
+    }
     Ok(lineage.fragments(meshes))
 }
 
@@ -343,11 +352,18 @@ pub(crate) fn voronoi_pieces(
                 pieces.sort_by_key(|p| p.0);
                 return Ok(pieces.into_iter().flat_map(|p| p.1).collect());
             }
-            Err((FractureError::Cut(CutError::SelfIntersecting { near }), Some(pair))) => {
+            Err((FractureError::Cut(e), Some(pair)))
+                if matches!(
+                    e,
+                    CutError::SelfIntersecting { .. }
+                        | CutError::Unrepresentable { .. }
+                        | CutError::DegenerateCap { .. }
+                ) =>
+            {
                 let n = nudged.entry(pair).or_insert(0);
                 *n += 1;
                 if *n > MAX_NUDGES {
-                    return Err(FractureError::Cut(CutError::SelfIntersecting { near }));
+                    return Err(FractureError::Cut(e));
                 }
                 // Alternate sides, farther each time: +1, −2, +3, −4 steps.
                 let step = if *n % 2 == 1 { *n as f64 } else { -(*n as f64) };
@@ -356,7 +372,7 @@ pub(crate) fn voronoi_pieces(
                 let o = old.origin();
                 let shift = step * NUDGE * size;
                 let moved = Plane::new([0, 1, 2].map(|k| o[k] + nrm[k] * shift), nrm)
-                    .map_err(|_| FractureError::Cut(CutError::SelfIntersecting { near }))?;
+                    .map_err(|_| FractureError::Cut(e))?;
                 ctx.planes.insert(pair, moved);
             }
             Err((e, _)) => return Err(e),
@@ -378,7 +394,7 @@ struct SiteGrid<'a> {
 impl<'a> SiteGrid<'a> {
     fn new(sites: &'a [[f64; 3]], (lo, hi): ([f64; 3], [f64; 3])) -> SiteGrid<'a> {
         // About two sites per bin.
-        let per_axis = ((sites.len() as f64 / 2.0).cbrt().ceil() as usize).clamp(1, 64);
+        let per_axis = (math::cbrt(sites.len() as f64 / 2.0).ceil() as usize).clamp(1, 64);
         let dims = [per_axis; 3];
         let inv = [0, 1, 2].map(|k| per_axis as f64 / (hi[k] - lo[k]).max(f64::MIN_POSITIVE));
         let mut grid = SiteGrid {
@@ -678,7 +694,11 @@ fn slab(
         })?;
         match clip(piece, &plane, keep_below, &ctx.cut) {
             Ok(p) => return Ok(p),
-            Err(e @ CutError::SelfIntersecting { .. }) => last = Some(e),
+            Err(
+                e @ (CutError::SelfIntersecting { .. }
+                | CutError::Unrepresentable { .. }
+                | CutError::DegenerateCap { .. }),
+            ) => last = Some(e),
             Err(e) => return Err((FractureError::Cut(e), None)),
         }
     }

@@ -63,3 +63,133 @@ fn issue_needle_triangle_corner_snapped_from_afar() {
     let total = shardkit::volume(&below) + shardkit::volume(&above);
     assert!((total - shardkit::volume(&m)).abs() <= 1e-6, "{total}");
 }
+
+/// The corpus file `corpus/NAME` (made by scripts/make-corpus.py), through tobj.
+fn corpus_mesh(name: &str) -> shardkit::Mesh {
+    common::load_obj(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../corpus")
+            .join(name),
+    )
+}
+
+/// Used to break (issue 7, found by the bad-input corpus: `corpus/single_triangle.obj`
+/// through `repair`): a triangle and its reverse are closed, oriented and not degenerate,
+/// so `Solid::new` took them; a cut split both sides' quads along different diagonals and
+/// gave a piece with an edge of four triangles (a debug-assertion panic in `plane_split`,
+/// silently non-manifold fragments in release). A flat component encloses nothing:
+/// `Solid::new` now refuses it with `InvariantError::FlatComponent`.
+#[test]
+fn issue_7_two_sided_sheet_is_not_a_solid() {
+    let sheet = shardkit::Mesh::from_triangles(
+        vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+        vec![[0, 1, 2], [0, 2, 1]],
+    )
+    .unwrap();
+    shardkit::check_closed(&sheet).unwrap();
+    shardkit::check_degenerate(&sheet).unwrap();
+    assert_eq!(
+        shardkit::Solid::new(sheet).unwrap_err(),
+        shardkit::InvariantError::FlatComponent { triangle: 0 }
+    );
+    // The corpus's path to it: one triangle, repaired into a sheet.
+    let (repaired, report) =
+        shardkit::repair(&corpus_mesh("single_triangle.obj"), &Default::default()).unwrap();
+    assert_eq!(report.holes_closed, 1);
+    assert!(matches!(
+        shardkit::Solid::new(repaired),
+        Err(shardkit::InvariantError::FlatComponent { .. })
+    ));
+    // A flat sheet beside a real solid is refused too (per component, not in total).
+    let cube = builtin::cube(1.0);
+    let mut b = cube.to_buffers();
+    let n = b.positions.len() as u32;
+    b.positions
+        .extend([[3.0, 0.0, 0.0], [4.0, 0.0, 0.0], [3.0, 1.0, 0.0]]);
+    b.indices.extend([n, n + 1, n + 2, n, n + 2, n + 1]);
+    b.normals = None;
+    b.uvs = None;
+    b.materials = None;
+    let both = shardkit::Mesh::from_buffers(b).unwrap();
+    assert!(matches!(
+        shardkit::Solid::new(both),
+        Err(shardkit::InvariantError::FlatComponent { triangle: 12 })
+    ));
+}
+
+/// Used to break (issue 7, `corpus/inside_out.obj`): a closed cube with every triangle
+/// reversed was a `Solid`, and fracture failed with "cap point 14 coincides with another
+/// in the plane", which says nothing of the cause. `Solid::new` now refuses a mesh of
+/// negative volume with `InvariantError::InsideOut`; a cavity (an inward shell inside an
+/// outward one) is still a solid.
+#[test]
+fn issue_7_inside_out_mesh_is_not_a_solid() {
+    let inside_out = corpus_mesh("inside_out.obj");
+    let err = shardkit::Solid::new(inside_out).unwrap_err();
+    assert!(matches!(err, shardkit::InvariantError::InsideOut { volume } if volume < 0.0));
+    assert!(err.to_string().contains("inside out"), "{err}");
+    // A hollow cube is still a solid, and cuts into closed pieces that hold its volume.
+    let solid = shardkit::Solid::new(hollow_cube()).unwrap();
+    assert!((shardkit::volume(solid.mesh()) - 7.0).abs() < 1e-9);
+    let plane = Plane::new([0.0, 0.0, 0.1], [0.3, 0.2, 1.0]).unwrap();
+    let pieces = cut_and_check(solid.mesh(), &plane, "hollow cube");
+    let total: f64 = pieces.iter().map(shardkit::volume).sum();
+    assert!((total - 7.0).abs() < 1e-6, "{total}");
+}
+
+/// A cube of side 2 with a cube-shaped cavity of side 1: the outer shell outward, the
+/// inner one facing inward (into the cavity).
+fn hollow_cube() -> shardkit::Mesh {
+    let outer = builtin::cube(2.0).to_buffers();
+    let inner = builtin::cube(1.0).to_buffers();
+    let n = outer.positions.len() as u32;
+    let mut indices = outer.indices.clone();
+    for t in inner.indices.chunks_exact(3) {
+        indices.extend([n + t[0], n + t[2], n + t[1]]);
+    }
+    shardkit::Mesh::from_buffers(shardkit::MeshBuffers {
+        positions: [outer.positions, inner.positions].concat(),
+        indices,
+        ..Default::default()
+    })
+    .unwrap()
+}
+
+/// Still breaks (known, found while writing issue 7's tests, present before it): planar
+/// fracture of a solid with a cavity fails with `CutError::DegenerateCap` on most seeds
+/// (single cuts of it are fine), and on some leaves an open fragment. Run with
+/// `--ignored` when working on it.
+#[test]
+#[ignore = "known: planar fracture of a hollow solid fails or opens a fragment"]
+fn known_planar_fracture_of_a_hollow_cube() {
+    let solid = shardkit::Solid::new(hollow_cube()).unwrap();
+    for seed in 0..20 {
+        let options = shardkit::PlanarOptions {
+            pieces: 6,
+            seed,
+            ..Default::default()
+        };
+        let frags = shardkit::fracture_planar(&solid, &options).unwrap();
+        let total: f64 = frags.iter().map(|f| f.mass.volume).sum();
+        assert!((total - 7.0).abs() < 1e-6, "seed {seed}: {total}");
+    }
+}
+
+/// Used to break (issue 7, `corpus/zero_area_sliver.obj` through `repair`): dropping the
+/// zero-area triangle that closed a T-junction left a hole whose three points are
+/// collinear; `repair` filled it with a fan from its centroid, adding zero-area triangles
+/// of its own, so the "repaired" mesh failed `check_degenerate` on a triangle the input
+/// never had. Such a hole now stays open (`holes_left`), and no fill is degenerate.
+#[test]
+fn issue_7_repair_leaves_collinear_holes_open() {
+    let sliver = corpus_mesh("zero_area_sliver.obj");
+    assert!(shardkit::check_degenerate(&sliver).is_err());
+    let (repaired, report) = shardkit::repair(&sliver, &Default::default()).unwrap();
+    assert_eq!(report.degenerate_removed, 1);
+    assert_eq!((report.holes_closed, report.holes_left), (0, 1));
+    shardkit::check_degenerate(&repaired).unwrap();
+    assert!(matches!(
+        shardkit::check_closed(&repaired),
+        Err(shardkit::InvariantError::OpenEdge { .. })
+    ));
+}
