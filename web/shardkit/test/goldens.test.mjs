@@ -2,10 +2,13 @@
 // seed, in Node (the wasm32 build), must give the fragments_hash that the native build
 // computed into crates/shardkit/tests/goldens/fragments.json (and checks there, serial and
 // parallel). Regenerate that file only by its Rust test (see its header).
+// And the physics: a named scene's final state hash, run by the wasm World (built with
+// Rapier's enhanced-determinism), must equal the native golden in
+// crates/shardkit-rapier/tests/goldens/physics.json.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { builtin, checkClosed, fracture } from '../src/index.js';
+import { builtin, checkClosed, fracture, World } from '../src/index.js';
 import { fragmentsHash } from './fragments-hash.mjs';
 
 const goldens = JSON.parse(
@@ -31,3 +34,23 @@ for (const c of goldens.cases) {
     }
   });
 }
+
+const physics = JSON.parse(
+  readFileSync(new URL('../../../crates/shardkit-rapier/tests/goldens/physics.json', import.meta.url), 'utf8'),
+);
+
+test(`wasm physics: scene ${physics.scene}, ${physics.steps} steps, seed ${physics.seed}, hashes to the native golden`, async () => {
+  const run = async (seed) => {
+    const world = await World.scene(physics.scene, { seed });
+    let fractures = 0;
+    for (let i = 0; i < physics.steps; i++) fractures += world.step().fractures.length;
+    const hash = world.stateHash();
+    world.dispose();
+    return { hash, fractures };
+  };
+  const golden = await run(physics.seed);
+  assert.ok(golden.fractures >= 1, `the scene must break: ${golden.fractures} fractures`);
+  assert.equal(golden.hash, physics.hash);
+  // The hash sees the seed.
+  assert.notEqual((await run(physics.seed + 1)).hash, physics.hash);
+});
