@@ -19,7 +19,7 @@ use clap::{Parser, Subcommand};
 use fracture_job::FractureArgs;
 use serde_json::{json, Value};
 use shardkit::{
-    builtin, check_closed, check_degenerate, inspect, plane_split, split_islands, volume,
+    builtin, check_closed, check_degenerate, inspect, plane_split, split_solids, volume,
     CutOptions, Mesh, MeshReport, Plane, RepairOptions,
 };
 use shardkit_io::{read_scene, repair_mesh, write_pieces, Group, Object, Piece, Scene};
@@ -399,7 +399,7 @@ fn slice(
         let parts = if keep_islands {
             vec![m]
         } else {
-            split_islands(&m)
+            split_solids(&m)
         };
         for (i, p) in parts.into_iter().enumerate() {
             pieces.push((format!("{side}_{i}"), p));

@@ -54,6 +54,70 @@ fn slice_builtin_writes_valid_pieces_as_json() {
     assert_eq!(text.lines().filter(|l| l.starts_with("o ")).count(), 2);
 }
 
+/// Used to break: slicing a hollow cube listed the cavity's inward shell as pieces of
+/// their own (inside-out, negative volume). A cavity now stays with the shell around it.
+#[test]
+fn slicing_a_hollow_solid_keeps_each_cavity_with_its_shell() {
+    let dir = out_dir("hollow");
+    let input = dir.join("hollow.obj");
+    let mut obj = String::new();
+    for (side, offset) in [(2.0f32, 0), (1.0, 8)] {
+        for i in 0..8 {
+            let c = |bit: usize| {
+                if i & bit != 0 {
+                    side / 2.0
+                } else {
+                    -side / 2.0
+                }
+            };
+            obj += &format!("v {} {} {}\n", c(1), c(2), c(4));
+        }
+        // The cube's six faces, outward; the inner cube's reversed (facing the cavity).
+        for f in [
+            [1, 3, 4, 2],
+            [5, 6, 8, 7],
+            [1, 2, 6, 5],
+            [3, 7, 8, 4],
+            [1, 5, 7, 3],
+            [2, 4, 8, 6],
+        ] {
+            let f = if offset == 0 {
+                f
+            } else {
+                [f[3], f[2], f[1], f[0]]
+            };
+            let f = f.map(|v| v + offset);
+            obj += &format!(
+                "f {} {} {}\nf {} {} {}\n",
+                f[0], f[1], f[2], f[0], f[2], f[3]
+            );
+        }
+    }
+    std::fs::write(&input, obj).unwrap();
+    let o = shardkit(&["validate", input.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stdout));
+    // The plane misses the cavity, which stays whole on one side.
+    let out = dir.join("pieces.obj");
+    let o = shardkit(&[
+        "slice",
+        input.to_str().unwrap(),
+        "--plane",
+        "0.7,0,0,1,0.2,0",
+        "-o",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let pieces = v["pieces"].as_array().unwrap();
+    assert_eq!(pieces.len(), 2, "{v}");
+    for p in pieces {
+        assert_eq!(p["closed"], true, "{p}");
+        assert_eq!(p["oriented"], true, "{p}");
+    }
+    assert!(v["volume_relative_error"].as_f64().unwrap() < 1e-5, "{v}");
+}
+
 /// Used to break: the README's main job wrote to `out/`, which a fresh clone lacks, and
 /// failed with "No such file or directory".
 #[test]

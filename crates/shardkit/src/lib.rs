@@ -76,7 +76,7 @@ pub use invariants::{
     check_closed, check_degenerate, check_outward, check_self_intersections, check_volume, inspect,
     is_degenerate, InvariantError, MeshReport,
 };
-pub use islands::{split_islands, triangle_components};
+pub use islands::{split_islands, split_solids, triangle_components};
 pub use mass_properties::{mass_properties, volume, MassProperties};
 pub use mesh::{Mesh, MeshBuffers, MeshError, INSIDE_MATERIAL};
 pub use planar_fracture::{fracture_planar, CutPoint, Normals, PlanarOptions};

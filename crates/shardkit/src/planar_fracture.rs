@@ -14,7 +14,7 @@
 //! with the same result bit for bit.
 
 use crate::fragment::{FractureError, Fragment, Lineage, SplitMix64};
-use crate::islands::into_islands;
+use crate::islands::into_solids;
 use crate::mesh::Mesh;
 use crate::plane::Plane;
 use crate::plane_split::plane_split_traced;
@@ -127,7 +127,7 @@ fn side_parts(side: Mesh, sphere: bool, single_loop: bool) -> Vec<(Mesh, bool)> 
     if sphere && single_loop && euler_is_two(&side) {
         return vec![(side, true)];
     }
-    into_islands(side)
+    into_solids(side)
         .into_iter()
         .map(|m| {
             let s = euler_is_two(&m);
@@ -251,7 +251,7 @@ pub(crate) fn planar_fragments(
     // Pieces are numbered in the order they are made; the number keys the random stream.
     let mut next_id = 1u64;
     let mut queue: VecDeque<Piece> = VecDeque::new();
-    for m in into_islands(mesh.clone()) {
+    for m in into_solids(mesh.clone()) {
         let sphere = euler_is_two(&m);
         queue.push_back(Piece {
             id: next_id,

@@ -39,7 +39,7 @@
 //! the subtrees are done on several threads with the same output, bit for bit.
 
 use crate::fragment::{FractureError, Fragment, Lineage, SplitMix64};
-use crate::islands::into_islands;
+use crate::islands::into_solids;
 use crate::math;
 use crate::mesh::{FastMap, Mesh};
 use crate::plane::Plane;
@@ -728,7 +728,7 @@ fn clip_cell(piece: Cow<'_, Mesh>, cell: &Cell, ctx: &Context) -> Result<Vec<Mes
             None => return Ok(Vec::new()),
         }
     }
-    Ok(into_islands(piece.into_owned()))
+    Ok(into_solids(piece.into_owned()))
 }
 
 /// The part of `piece` on one side of `plane`.

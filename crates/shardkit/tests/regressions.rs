@@ -155,14 +155,17 @@ fn hollow_cube() -> shardkit::Mesh {
     .unwrap()
 }
 
-/// Still breaks (known, found while writing issue 7's tests, present before it): planar
-/// fracture of a solid with a cavity fails with `CutError::DegenerateCap` on most seeds
-/// (single cuts of it are fine), and on some leaves an open fragment. Run with
-/// `--ignored` when working on it.
+/// Used to break (found while writing issue 7's tests): planar fracture of a solid with a
+/// cavity failed with `CutError::DegenerateCap` on most seeds, or left an open fragment.
+/// Island separation made the cavity's inward shell a piece of its own, an inside-out
+/// "solid" that later cuts could not cap. A cavity now stays with the shell around it
+/// (`split_solids`), in planar and Voronoi fracture alike.
 #[test]
-#[ignore = "known: planar fracture of a hollow solid fails or opens a fragment"]
-fn known_planar_fracture_of_a_hollow_cube() {
+fn hollow_cube_fractures_into_solids() {
     let solid = shardkit::Solid::new(hollow_cube()).unwrap();
+    let parts = shardkit::split_solids(solid.mesh());
+    assert_eq!(parts.len(), 1, "the cavity stays with its shell");
+    assert_eq!(shardkit::split_islands(solid.mesh()).len(), 2);
     for seed in 0..20 {
         let options = shardkit::PlanarOptions {
             pieces: 6,
@@ -170,8 +173,74 @@ fn known_planar_fracture_of_a_hollow_cube() {
             ..Default::default()
         };
         let frags = shardkit::fracture_planar(&solid, &options).unwrap();
+        assert!(frags.len() >= 6, "seed {seed}: {} fragments", frags.len());
+        for f in &frags {
+            shardkit::check_closed(f.mesh()).unwrap();
+            shardkit::check_outward(f.mesh()).unwrap();
+            assert!(f.mass.volume > 0.0, "seed {seed}: an inside-out fragment");
+        }
         let total: f64 = frags.iter().map(|f| f.mass.volume).sum();
         assert!((total - 7.0).abs() < 1e-6, "seed {seed}: {total}");
+    }
+    for seed in 0..5 {
+        let options = shardkit::VoronoiOptions {
+            sites: shardkit::Sites::Uniform { count: 12 },
+            seed,
+            ..Default::default()
+        };
+        let frags = shardkit::fracture_voronoi(&solid, &options).unwrap();
+        for f in &frags {
+            shardkit::check_closed(f.mesh()).unwrap();
+            shardkit::check_outward(f.mesh()).unwrap();
+        }
+        let total: f64 = frags.iter().map(|f| f.mass.volume).sum();
+        assert!((total - 7.0).abs() < 1e-6, "voronoi seed {seed}: {total}");
+    }
+}
+
+/// A ball inside the cavity of a hollow cube is a solid of its own; the cavity stays with
+/// the outer shell, and a cavity inside the ball stays with the ball.
+#[test]
+fn nested_shells_group_by_containment() {
+    let shell = |m: shardkit::Mesh, scale: f32, inward: bool| {
+        let b = m.to_buffers();
+        let positions: Vec<[f32; 3]> = b.positions.iter().map(|p| p.map(|c| c * scale)).collect();
+        let mut indices = b.indices.clone();
+        if inward {
+            for t in indices.chunks_exact_mut(3) {
+                t.swap(1, 2);
+            }
+        }
+        (positions, indices)
+    };
+    let layers = [
+        shell(builtin::cube(2.0), 4.0, false), // outer shell, side 8
+        shell(builtin::cube(2.0), 3.0, true),  // cavity, side 6
+        shell(builtin::cube(2.0), 2.0, false), // a cube floating in it, side 4
+        shell(builtin::cube(2.0), 1.0, true),  // its own cavity, side 2
+    ];
+    let mut positions = Vec::new();
+    let mut indices = Vec::new();
+    for (p, i) in layers {
+        let n = positions.len() as u32;
+        positions.extend(p);
+        indices.extend(i.into_iter().map(|x| x + n));
+    }
+    let mesh = shardkit::Mesh::from_buffers(shardkit::MeshBuffers {
+        positions,
+        indices,
+        ..Default::default()
+    })
+    .unwrap();
+    let parts = shardkit::split_solids(&mesh);
+    assert_eq!(parts.len(), 2);
+    let mut volumes: Vec<f64> = parts.iter().map(shardkit::volume).collect();
+    volumes.sort_by(f64::total_cmp);
+    assert!((volumes[0] - (64.0 - 8.0)).abs() < 1e-9, "{volumes:?}");
+    assert!((volumes[1] - (512.0 - 216.0)).abs() < 1e-9, "{volumes:?}");
+    for p in &parts {
+        shardkit::check_closed(p).unwrap();
+        assert_eq!(shardkit::split_islands(p).len(), 2);
     }
 }
 
