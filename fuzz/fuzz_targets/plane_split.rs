@@ -53,6 +53,9 @@ fuzz_target!(|data: &[u8]| {
             | CutError::Unrepresentable { .. }
             | CutError::DegenerateCap { .. },
         ) => {}
+        // Self-intersecting solids (SHARDKIT_FUZZ_ALL) may get any typed error; only
+        // broken pieces fail there.
+        Err(_) if shardkit_fuzz::fuzz_all() => {}
         Err(e) => panic!("plane_split of a solid without self-intersections failed: {e}"),
     }
 });

@@ -135,17 +135,22 @@ pub fn closed_mesh(u: &mut Unstructured) -> Result<Mesh> {
 ///
 /// The properties are checked on these only. A cut of a self-intersecting solid may fail
 /// where it meets the intersection (`CutError::SelfIntersecting`: its inside is not
-/// defined there), and in rare configurations it still returns an open or non-manifold
-/// piece: a known limitation, with inputs in fuzz/regressions/known-self-intersecting/.
+/// defined there, or `NonManifold`), but never returns an open or non-manifold piece (the
+/// inputs that once did are in fuzz/regressions/known-self-intersecting/).
 ///
-/// With `SHARDKIT_FUZZ_ALL` set, self-intersecting solids are taken too (to reproduce or
-/// hunt that limitation).
+/// With `SHARDKIT_FUZZ_ALL` set ([`fuzz_all`]), self-intersecting solids are taken too,
+/// and any typed error is accepted for them.
 pub fn clean_solid(mesh: Mesh) -> Option<Solid> {
     let solid = Solid::new(mesh).ok()?;
-    if std::env::var_os("SHARDKIT_FUZZ_ALL").is_none() {
+    if !fuzz_all() {
         shardkit::check_self_intersections(solid.mesh()).ok()?;
     }
     Some(solid)
+}
+
+/// Whether `SHARDKIT_FUZZ_ALL` is set: self-intersecting solids are fuzzed too.
+pub fn fuzz_all() -> bool {
+    std::env::var_os("SHARDKIT_FUZZ_ALL").is_some()
 }
 
 /// A plane: through one of the mesh's points, its bounds' centre or anywhere in its box,

@@ -163,16 +163,35 @@ impl Lineage {
     };
 
     /// Closed meshes made by a fracture, as fragments of this lineage.
-    pub fn fragments(self, meshes: Vec<Mesh>) -> Vec<Fragment> {
+    ///
+    /// # Errors
+    /// [`CutError::SelfIntersecting`] (in [`FractureError::Cut`]) where a fragment bounds
+    /// no volume: flat, or inside out. A solid that passes through itself can give such a
+    /// piece (issue 7, found by fuzzing); one that does not never does. Only fragments
+    /// whose volume is under a millionth of their bounds' are checked exactly, so the
+    /// check costs nothing on the others.
+    pub fn fragments(self, meshes: Vec<Mesh>) -> Result<Vec<Fragment>, FractureError> {
         meshes
             .into_iter()
             .enumerate()
-            .map(|(i, m)| Fragment {
-                mass: mass_properties(&m),
-                solid: Solid::trusted(m),
-                id: child_id(self.id, i),
-                parent: self.id,
-                depth: self.depth + 1,
+            .map(|(i, m)| {
+                let mass = mass_properties(&m);
+                let (lo, hi) = m.bounds();
+                let bounds: f64 = (0..3).map(|k| hi[k] as f64 - lo[k] as f64).product();
+                if !(mass.volume > 1e-6 * bounds && mass.volume > 0.0)
+                    && (mass.volume <= 0.0 || crate::invariants::check_outward(&m).is_err())
+                {
+                    return Err(FractureError::Cut(CutError::SelfIntersecting {
+                        near: mass.centroid,
+                    }));
+                }
+                Ok(Fragment {
+                    mass,
+                    solid: Solid::trusted(m),
+                    id: child_id(self.id, i),
+                    parent: self.id,
+                    depth: self.depth + 1,
+                })
             })
             .collect()
     }

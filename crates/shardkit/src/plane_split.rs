@@ -1094,6 +1094,32 @@ fn triangulate_cap(
     {
         return Err(CutError::SelfIntersecting { near: at(&[i]) });
     }
+    // The cap must tile the region the segments bound, once: by Green's theorem its
+    // triangles' signed area equals the segments' shoelace sum, exactly. A surface that
+    // passes through itself can bound a region whose inside the flood fill cannot tell,
+    // and leave part of it uncovered, so the piece opens there (issue 7, found by
+    // fuzzing). Both sums are taken about one cap point, and compared within their
+    // rounding: (terms + 4) ulps of the sum of the terms' magnitudes.
+    let o = pts[0];
+    let rel = |v: u32| [pts[v as usize][0] - o[0], pts[v as usize][1] - o[1]];
+    let (mut boundary, mut covered, mut total, mut magnitude) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    for s in &local {
+        let (a, b) = (rel(s[0]), rel(s[1]));
+        boundary += a[0] * b[1] - a[1] * b[0];
+        magnitude += (a[0] * b[1]).abs() + (a[1] * b[0]).abs();
+    }
+    for t in &tris {
+        let [a, b, c] = t.map(rel);
+        let (u, w) = ([b[0] - a[0], b[1] - a[1]], [c[0] - a[0], c[1] - a[1]]);
+        let area = u[0] * w[1] - u[1] * w[0];
+        covered += area;
+        total += area.abs();
+        magnitude += (u[0] * w[1]).abs() + (u[1] * w[0]).abs();
+    }
+    let terms = (2 * (local.len() + tris.len()) + 4) as f64;
+    if (covered - boundary).abs() > terms * f64::EPSILON * magnitude + 1e-12 * total {
+        return Err(CutError::SelfIntersecting { near: at(&[0]) });
+    }
     // Cap points are cut vertices rounded to f32, a little off the plane: three that are
     // not collinear in the plane's 2D frame may be collinear in 3D, a zero-area face.
     for t in &tris {

@@ -235,7 +235,7 @@ pub(crate) fn voronoi_fragments(
             near: sites[0],
         }));
     }
-    Ok(lineage.fragments(meshes))
+    lineage.fragments(meshes)
 }
 
 /// One cell, as the clipping needs it.

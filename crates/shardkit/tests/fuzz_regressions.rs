@@ -309,13 +309,13 @@ fn issue_7_self_intersecting_voronoi() {
     }
 }
 
-/// Still breaks (known limitation, issue 7): planar fracture of a folded box that passes
-/// through itself gives a fragment with an edge of four faces (a debug assertion in
-/// `Solid::trusted`). Run with `--ignored` when working on self-intersecting input.
+/// Used to break (issue 7, found by fuzzing): planar fracture of a folded box that passes
+/// through itself gave a fragment that bounds no volume (a flat component, with an edge of
+/// four faces). Fragments that bound no volume are now refused with
+/// `CutError::SelfIntersecting` (checked exactly on fragments of tiny volume only).
 #[test]
-#[ignore = "known: self-intersecting input can still give a non-manifold fragment"]
-fn known_self_intersecting_planar() {
-    let solid = Solid::new(load("known_self_intersecting_planar")).unwrap();
+fn issue_7_self_intersecting_planar_folded_box() {
+    let solid = Solid::new(load("issue_7_self_intersecting_planar_folded_box")).unwrap();
     let impact = CutPoint::NearImpact {
         point: [246840.0, 103936.0, -144896.0],
         radius: 52428.8,
@@ -328,12 +328,14 @@ fn known_self_intersecting_planar() {
     }
 }
 
-/// Still breaks (known limitation, issue 7): a cut of a self-intersecting moved sphere
-/// leaves an open piece without an error. Run with `--ignored`.
+/// Used to break (issue 7, found by fuzzing): a cut of a self-intersecting moved sphere
+/// left an open piece without an error: its cap loops bound a region that the flood fill
+/// covered only in part. A cap must now cover the region its boundary bounds (Green's
+/// theorem: the triangles' area equals the boundary's shoelace sum), or the cut fails
+/// with `CutError::SelfIntersecting`.
 #[test]
-#[ignore = "known: self-intersecting input can still give an open piece"]
-fn known_self_intersecting_cut() {
-    let mesh = load("known_self_intersecting_cut");
+fn issue_7_self_intersecting_cut_moved_sphere() {
+    let mesh = load("issue_7_self_intersecting_cut_moved_sphere");
     let plane = Plane::new(
         [
             1.6180390360887031e-12,
