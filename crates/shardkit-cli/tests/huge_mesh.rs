@@ -48,8 +48,9 @@ static ALLOCATOR: Counting = Counting;
 const TIME_LIMIT: Duration = Duration::from_secs(600);
 /// Most bytes of memory per input triangle, at the peak.
 const BYTES_PER_TRIANGLE: usize = 400;
-/// The same for the PLY reader alone (see the test).
-const PLY_BYTES_PER_TRIANGLE: usize = 800;
+/// The same for the PLY reader alone: the file's bytes (19 per triangle here) and the
+/// mesh it builds; measured 50.
+const PLY_BYTES_PER_TRIANGLE: usize = 120;
 
 /// A torus of `u × v` quads: 2uv triangles, outward.
 fn torus(u: usize, v: usize) -> (Vec<[f32; 3]>, Vec<u32>) {
@@ -266,9 +267,9 @@ fn ten_million_triangles_through_the_library_and_the_cli() {
         "library peak heap {peak} bytes for {n} triangles"
     );
 
-    // The PLY reader, alone: ply-rs-bw keeps every element as a map of named properties,
-    // about 550 bytes per triangle at its peak (a known cost, reported in issue 7); it
-    // must not get worse.
+    // The PLY reader, alone. It used to keep every element as ply-rs-bw's map of named
+    // properties, about 550 bytes per triangle at its peak; it now reads the body in one
+    // pass into the mesh's arrays.
     let base = LIVE.load(Ordering::Relaxed);
     PEAK.store(base, Ordering::Relaxed);
     let scene = timed("read_scene (PLY)", || read_scene(&ply).unwrap());

@@ -57,7 +57,7 @@ pub fn read_obj(path: &Path) -> Result<Scene, ReadError> {
             return Err(ReadError::new(
                 path,
                 ReadErrorKind::Parse {
-                    line: None,
+                    line: rejected_line(text, e),
                     message: format!("not a valid OBJ file: {e}"),
                 },
             ))
@@ -240,6 +240,147 @@ fn check_face_indices(text: &str) -> Result<(), ReadErrorKind> {
         }
     }
     Ok(())
+}
+
+/// The 1-based line at which `tobj` 4.0.5 stopped with `error`, found by reading `text`
+/// as it does: the first line it rejects on its own (a `v`, `vt`, `vn`, `f` or `l` line
+/// whose numbers do not parse, a `v` with a zero `w` or two colour components, a
+/// `usemtl` without a name), or the first face that refers past the vertices,
+/// coordinates, normals or colours there are when its object ends (at an `o` or `g`
+/// line, or the end of the file), or the first empty `f`. `None` where the error is of
+/// another kind, or where an object that `usemtl` ended (which this does not follow)
+/// holds the face.
+fn rejected_line(text: &str, error: tobj::LoadError) -> Option<usize> {
+    use tobj::LoadError as E;
+    let float = |w: &str| w.parse::<f32>().is_ok();
+    let floats = |words: &mut std::str::SplitWhitespace<'_>, n: usize| {
+        words.take(n).filter(|w| float(w)).count() == n
+    };
+    // How many `v`, `vt`, `vn` and colour components there are so far.
+    let (mut pos, mut tex, mut norm, mut colors) = (0usize, 0usize, 0usize, 0usize);
+    // The object's faces of three corners or more: the line and largest 0-based index of
+    // each kind (`None` for an empty face); and whether it has any face at all.
+    let mut faces: Vec<(usize, Option<[Option<usize>; 3]>)> = Vec::new();
+    let mut any_face = false;
+    let out_of_bounds = [
+        E::FaceVertexOutOfBounds,
+        E::FaceTexCoordOutOfBounds,
+        E::FaceNormalOutOfBounds,
+        E::FaceColorOutOfBounds,
+        E::InvalidPolygon,
+    ];
+    let object_end = |faces: &[(usize, Option<[Option<usize>; 3]>)], counts: [usize; 4]| {
+        let [pos, tex, norm, colors] = counts;
+        faces.iter().find_map(|&(line, largest)| {
+            let bad = match largest {
+                None => true,
+                Some([v, t, n]) => {
+                    let v = v.unwrap_or(usize::MAX);
+                    v >= pos
+                        || t.is_some_and(|t| tex > 0 && t >= tex)
+                        || n.is_some_and(|n| norm > 0 && n >= norm)
+                        || (colors > 0 && v.saturating_mul(3).saturating_add(2) >= colors)
+                }
+            };
+            bad.then_some(line)
+        })
+    };
+    for (n, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        let rejected = match words.next() {
+            Some("v") => {
+                if !floats(&mut words, 3) {
+                    Some(E::PositionParseError)
+                } else {
+                    pos += 1;
+                    match (words.next(), words.next(), words.next(), words.next()) {
+                        (None, ..) => None,
+                        (Some(w), None, ..) => match w.parse::<f32>() {
+                            Err(_) => Some(E::PositionParseError),
+                            Ok(0.0) => Some(E::ScalingByZeroError),
+                            Ok(_) => None,
+                        },
+                        (Some(_), Some(_), None, _) | (.., Some(_)) => Some(E::ColorParseError),
+                        (Some(r), Some(g), Some(b), None) => {
+                            colors += [r, g, b].iter().take_while(|c| float(c)).count();
+                            None
+                        }
+                    }
+                }
+            }
+            Some("vt") => {
+                tex += 1;
+                (!floats(&mut words, 2)).then_some(E::TexcoordParseError)
+            }
+            Some("vn") => {
+                norm += 1;
+                (!floats(&mut words, 3)).then_some(E::NormalParseError)
+            }
+            Some("f" | "l") => {
+                let counts = [pos, tex, norm];
+                let mut largest = [None::<usize>; 3];
+                let mut corners = 0;
+                let mut parsed = true;
+                for word in words {
+                    corners += 1;
+                    if word.starts_with('/') {
+                        // No vertex: out of bounds whatever there is.
+                        largest[0] = Some(usize::MAX);
+                    }
+                    for (k, part) in word.split('/').enumerate() {
+                        if part.is_empty() {
+                            continue;
+                        }
+                        match (part.parse::<isize>(), largest.get_mut(k)) {
+                            (Ok(i), Some(l)) => {
+                                let i = if i < 0 {
+                                    (counts[k] as isize).wrapping_add(i) as usize
+                                } else {
+                                    i.wrapping_sub(1) as usize
+                                };
+                                *l = Some(l.map_or(i, |l: usize| l.max(i)));
+                            }
+                            _ => parsed = false,
+                        }
+                    }
+                }
+                any_face = true;
+                match corners {
+                    _ if !parsed => Some(E::FaceParseError),
+                    0 => {
+                        faces.push((n + 1, None));
+                        None
+                    }
+                    // Points and lines, which the reader ignores.
+                    1 | 2 => None,
+                    _ => {
+                        faces.push((n + 1, Some(largest)));
+                        None
+                    }
+                }
+            }
+            Some("o" | "g") if any_face => {
+                if let Some(line) = object_end(&faces, [pos, tex, norm, colors]) {
+                    return out_of_bounds.contains(&error).then_some(line);
+                }
+                faces.clear();
+                any_face = false;
+                None
+            }
+            Some("usemtl") => line
+                .split_once(' ')
+                .unwrap_or_default()
+                .1
+                .trim()
+                .is_empty()
+                .then_some(E::MaterialParseError),
+            _ => None,
+        };
+        if let Some(kind) = rejected {
+            return (kind == error).then_some(n + 1);
+        }
+    }
+    object_end(&faces, [pos, tex, norm, colors]).filter(|_| out_of_bounds.contains(&error))
 }
 
 /// A name that fits on an `o` or `usemtl` line: whitespace and control characters

@@ -240,3 +240,74 @@ fn bad_ply_files_fail_clearly() {
         assert!(start.elapsed().as_secs() < 5, "{name} took too long");
     }
 }
+
+#[test]
+fn obj_files_that_tobj_rejects_name_the_line() {
+    let dir = common::scratch_bad("bad-obj-lines");
+    let tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    let cases: Vec<(&str, String, usize, &str)> = vec![
+        (
+            "v.obj",
+            format!("{tri}v 1 banana 0\nf 1 2 3\n"),
+            4,
+            "position parse",
+        ),
+        (
+            "f.obj",
+            format!("# a triangle\n{tri}\nf 1 2 3\nf 1 x 3\n"),
+            7,
+            "face parse",
+        ),
+        (
+            "f-slashes.obj",
+            format!("{tri}vt 0 0\nvn 0 0 1\nf 1/1/1/1 2/1/1 3/1/1\n"),
+            6,
+            "face parse",
+        ),
+        ("vt.obj", format!("{tri}vt 0.5\nf 1 2 3\n"), 4, "texcoord"),
+        ("vn.obj", format!("vn 0 0 one\n{tri}f 1 2 3\n"), 1, "normal"),
+        ("w.obj", format!("{tri}v 0 0 1 0\nf 1 2 3\n"), 4, "by zero"),
+        (
+            "rgb.obj",
+            format!("v 0 0 0 1 1\n{tri}f 1 2 3\n"),
+            1,
+            "color",
+        ),
+        (
+            "usemtl.obj",
+            format!("{tri}usemtl\nf 1 2 3\n"),
+            4,
+            "material",
+        ),
+        ("empty-f.obj", format!("{tri}f 1 2 3\nf\n"), 5, ""),
+        // Colours on the first vertex only: the face's second corner has none.
+        (
+            "colors.obj",
+            "v 0 0 0 1 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n".into(),
+            4,
+            "",
+        ),
+        // A face of object `a` refers to vertices that come after `a` ends.
+        (
+            "forward.obj",
+            format!("o a\nf 1 2 3\no b\n{tri}f 1 2 3\n"),
+            2,
+            "",
+        ),
+    ];
+    for (name, text, line, what) in &cases {
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        let err = read_scene(&path).expect_err(name);
+        let msg = err.to_string();
+        assert!(
+            matches!(err.kind(), ReadErrorKind::Parse { line: Some(l), .. } if l == line),
+            "{name}: {msg}"
+        );
+        assert!(
+            msg.contains(&format!("line {line}: not a valid OBJ file")),
+            "{name}: {msg}"
+        );
+        assert!(msg.contains(what), "{name}: {msg}");
+    }
+}
