@@ -17,6 +17,13 @@ pub struct Solid {
 impl Solid {
     /// Checks `mesh` ([`check_closed`], [`check_degenerate`], [`check_outward`]) and wraps
     /// it.
+    ///
+    /// It does not look for a surface passing through itself
+    /// ([`crate::check_self_intersections`] does, at four to five times the cost; the
+    /// Stanford Bunny scans of the thesis do at their closing triangles). Such a solid
+    /// still breaks: a cut that meets the intersection fails with
+    /// [`crate::CutError::SelfIntersecting`] and fracture tries other planes; no piece
+    /// comes out open, flat or inside out.
     pub fn new(mesh: Mesh) -> Result<Solid, InvariantError> {
         check_closed(&mesh)?;
         check_degenerate(&mesh)?;
