@@ -1,6 +1,7 @@
 // The demo's shell: a renderer, a scene switcher (`?scene=NAME`), the options panel and
 // the HUD. Each scene is a module under ./scenes with { title, view, fields, build }, run
 // by ./physics.js.
+import { builtin, checkClosed, fracture as fractureHere, fractureInWorker } from 'shardkit';
 import { WebGLRenderer } from 'three';
 import { Hud } from './hud.js';
 import { Panel } from './panel.js';
@@ -31,6 +32,23 @@ const status = {
   errors: [],
 };
 window.__shardkit = status;
+
+/**
+ * For the browser tests: breaks built-in `name` with `options` in the package's Web
+ * Worker and on this thread; checks every fragment closed; returns both counts and the
+ * worker's time. (The World fractures inside its step, on this thread; large meshes
+ * broken outside a world go to the worker.)
+ */
+status.fractureInWorker = async (name, options) => {
+  const geometry = builtin(name);
+  const t = performance.now();
+  const inWorker = await fractureInWorker(geometry, options);
+  const ms = performance.now() - t;
+  for (const g of inWorker) checkClosed(g);
+  const here = fractureHere(geometry, options);
+  const triangles = (gs) => gs.reduce((n, g) => n + g.index.count / 3, 0);
+  return { fragments: inWorker.length, triangles: triangles(inWorker), ms, hereFragments: here.length, hereTriangles: triangles(here) };
+};
 
 function showMessage(text) {
   const el = document.getElementById('message');

@@ -251,6 +251,20 @@ for (const name of ['stress', 'bunny-drop']) {
   });
 }
 
+test('the package fractures in a Web Worker in the built page, as on the main thread', async () => {
+  const { page, errors } = await open('?scene=fracture&seed=1');
+  const r = await page.evaluate(() =>
+    window.__shardkit.fractureInWorker('bunny', { fractureMethod: 'voronoi', fragmentCount: 24, seed: 5 }),
+  );
+  assert.ok(r.fragments >= 24, `${r.fragments} fragments`);
+  // The same wasm in the worker: the same fragments as on the page's thread.
+  assert.equal(r.fragments, r.hereFragments);
+  assert.equal(r.triangles, r.hereTriangles);
+  console.log(`# worker fracture of the bunny into ${r.fragments} Voronoi cells: ${r.ms.toFixed(1)} ms, round trip`);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('the dev server serves the linked package, its wasm and the scenes', async () => {
   const dev = await createServer({ root, logLevel: 'warn', server: { host: '127.0.0.1', port: 0 } });
   await dev.listen();
