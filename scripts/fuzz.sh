@@ -9,7 +9,8 @@
 # in fuzz/artifacts/<target>/ and makes this script exit 1; turn it into a named
 # regression test (crates/shardkit/tests/regressions.rs) with the input kept in the repo.
 # Environment: FUZZ_SANITIZER (default none: the targets check properties, not memory;
-# address for unsafe code).
+# address for unsafe code); SHARDKIT_FUZZ_ALL=1 takes self-intersecting solids too (any
+# typed error is accepted for them, a broken piece is not).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 root="$PWD"
