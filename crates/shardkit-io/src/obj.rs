@@ -404,13 +404,38 @@ fn line_name(name: &str, fallback: &str) -> String {
     }
 }
 
+/// `name` as a part of a file name: ASCII letters, digits, `-`, `_` and `.` kept, anything
+/// else (path separators, spaces) made `_`, so that no name leaves the OBJ's folder.
+fn file_part(name: &str) -> String {
+    let clean: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || "-_.".contains(c) {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if clean.is_empty() || clean.chars().all(|c| c == '.') {
+        "pieces".to_owned()
+    } else {
+        clean
+    }
+}
+
 /// Writes `pieces` to `path` as OBJ: one `o name` block per piece with its `v`, then
 /// `vt` and `vn` if the piece has UVs or normals, and its faces with 1-based indices
 /// global to the file, preceded by `usemtl <name>` (the name of `scene.material(k)`)
-/// wherever the material changes. No `.mtl` file is written.
+/// wherever the material changes.
 ///
-/// Missing parent folders are created. The file is written to a temporary file beside
-/// `path`, flushed to disk and renamed over `path`, so a reader never sees half a file.
+/// Beside it, `<stem>.mtl` (named by a `mtllib` line) gives each material used its base
+/// colour (`Kd`, and `d` for alpha), and a base colour texture (`map_Kd`) written as
+/// `<stem>_<material>.png` or `.jpg`, as [`read_obj`] reads them back.
+///
+/// Missing parent folders are created. Each file is written to a temporary file beside
+/// it, flushed to disk and renamed over it, so a reader never sees half a file (the
+/// `.mtl` and textures first, the OBJ last).
 pub fn write_obj(path: &Path, pieces: &[(String, &Mesh)], scene: &Scene) -> Result<(), WriteError> {
     let names: Vec<String> = (0..=scene.materials.len())
         .map(|k| {
@@ -432,8 +457,41 @@ pub fn write_obj(path: &Path, pieces: &[(String, &Mesh)], scene: &Scene) -> Resu
                 .unwrap_or_else(|| format!("outer_{m}"))
         }
     };
+    // The materials the pieces use, in order of first use.
+    let mut used: Vec<u32> = Vec::new();
+    for (_, mesh) in pieces {
+        for &m in mesh.materials() {
+            if !used.contains(&m) {
+                used.push(m);
+            }
+        }
+    }
+    let stem = path
+        .file_stem()
+        .map_or_else(|| "pieces".to_owned(), |s| file_part(&s.to_string_lossy()));
+    let mtl_name = format!("{stem}.mtl");
+    let mtl_path = path.with_file_name(&mtl_name);
+    let mut mtl = String::from("# written by shardkit\n");
+    for &m in &used {
+        let name = material_name(m);
+        let material = scene.material(m);
+        let [r, g, b, a] = material.base_color;
+        mtl += &format!("newmtl {name}\nKd {r} {g} {b}\nd {a}\n");
+        if let Some(t) = &material.base_color_texture {
+            let ext = if t.mime_type == "image/jpeg" {
+                "jpg"
+            } else {
+                "png"
+            };
+            let file = format!("{stem}_{}.{ext}", file_part(&name));
+            mtl += &format!("map_Kd {file}\n");
+            write_atomic(&path.with_file_name(&file), |w| w.write_all(&t.bytes))?;
+        }
+    }
+    write_atomic(&mtl_path, |w| w.write_all(mtl.as_bytes()))?;
     write_atomic(path, |w| {
         writeln!(w, "# written by shardkit: {} piece(s)", pieces.len())?;
+        writeln!(w, "mtllib {mtl_name}")?;
         // Next free 1-based index of each kind, global to the file.
         let (mut v0, mut vt0, mut vn0) = (1u64, 1u64, 1u64);
         for (index, (name, mesh)) in pieces.iter().enumerate() {
@@ -562,8 +620,9 @@ mod tests {
         let text = fs::read_to_string(&path).unwrap();
         assert!(text.contains("usemtl outer_1\n") && text.contains("usemtl inside\n"));
         assert!(text.contains("o right_side\n"));
-        // No temporary left behind.
-        assert_eq!(fs::read_dir(&dir).unwrap().count(), 1);
+        // The OBJ and its .mtl, no temporary left behind.
+        assert!(text.contains("mtllib pieces.mtl\n"));
+        assert_eq!(fs::read_dir(&dir).unwrap().count(), 2);
 
         let read = objects(&path).unwrap();
         assert_eq!(read.len(), 2);
@@ -578,15 +637,73 @@ mod tests {
         assert_eq!(corners(rb), corners(&b));
         assert_eq!(ra.point_count(), 4);
 
-        // Merged: one mesh; without a .mtl file every face has the default material;
-        // attributes are dropped (b has none).
+        // Merged: one mesh with the materials of the .mtl file, by name; attributes are
+        // dropped (b has none).
         let scene = read_obj(&path).unwrap();
-        assert_eq!(scene.materials.len(), 1);
-        assert_eq!(scene.materials[0].name, "default");
+        let names: Vec<&str> = scene.materials.iter().map(|m| m.name.as_str()).collect();
+        assert_eq!(names, ["outer_0", "outer_1", "inside"]);
+        assert_eq!(scene.materials[2].base_color, Material::inside().base_color);
         let merged = scene.merged().unwrap();
         assert_eq!(merged.triangle_count(), 8);
-        assert_eq!(merged.materials(), &[0; 8]);
+        assert_eq!(merged.materials(), &[0, 1, 2, 2, 0, 0, 0, 0]);
         assert!(merged.uvs().is_none() && merged.normals().is_none());
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn mtl_carries_colours_and_textures_back() {
+        let dir = scratch("mtl");
+        let path = dir.join("crate pieces.obj");
+        let mut png_bytes = Vec::new();
+        {
+            let mut e = png::Encoder::new(&mut png_bytes, 1, 1);
+            e.set_color(png::ColorType::Rgba);
+            e.write_header()
+                .unwrap()
+                .write_image_data(&[200, 100, 50, 255])
+                .unwrap();
+        }
+        let mut wood = Material::plain("wood");
+        let mut escape = Material::plain("../../escape");
+        escape.base_color_texture = Some(crate::scene::Texture {
+            bytes: png_bytes.clone(),
+            mime_type: "image/png".into(),
+        });
+        wood.base_color = [0.5, 0.25, 0.125, 0.75];
+        wood.base_color_texture = Some(crate::scene::Texture {
+            bytes: png_bytes.clone(),
+            mime_type: "image/png".into(),
+        });
+        let scene = Scene {
+            objects: Vec::new(),
+            materials: vec![wood, Material::plain("unused"), escape],
+            inside: None,
+        };
+        let a = tetra(true, vec![0, 2, INSIDE_MATERIAL, 0]);
+        write_obj(&path, &[("a".into(), &a)], &scene).unwrap();
+        let mut files: Vec<String> = fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        files.sort();
+        // A material name never leads a texture out of the folder.
+        assert_eq!(
+            files,
+            [
+                "crate pieces.obj",
+                "crate_pieces.mtl",
+                "crate_pieces_.._.._escape.png",
+                "crate_pieces_wood.png"
+            ]
+        );
+        let mtl = fs::read_to_string(dir.join("crate_pieces.mtl")).unwrap();
+        assert!(!mtl.contains("unused"), "only the materials used: {mtl}");
+        let back = read_obj(&path).unwrap();
+        let wood = back.materials.iter().find(|m| m.name == "wood").unwrap();
+        assert_eq!(wood.base_color, [0.5, 0.25, 0.125, 0.75]);
+        assert_eq!(wood.base_color_texture.as_ref().unwrap().bytes, png_bytes);
+        let inside = back.materials.iter().find(|m| m.name == "inside").unwrap();
+        assert_eq!(inside.base_color, Material::inside().base_color);
         fs::remove_dir_all(&dir).unwrap();
     }
 
