@@ -108,14 +108,12 @@ pub fn split_islands(mesh: &Mesh) -> Vec<Mesh> {
     if count <= 1 {
         return vec![mesh.clone()];
     }
-    parts(mesh, &comp, count)
+    parts(mesh, &groups(&comp, count))
 }
 
-fn parts(mesh: &Mesh, comp: &[u32], count: usize) -> Vec<Mesh> {
-    groups(comp, count)
-        .iter()
-        .map(|g| mesh.extract(g))
-        .collect()
+/// One mesh per group of triangles.
+fn parts(mesh: &Mesh, groups: &[Vec<u32>]) -> Vec<Mesh> {
+    groups.iter().map(|g| mesh.extract(g)).collect()
 }
 
 /// The triangles of each component, in increasing order.
@@ -141,10 +139,7 @@ pub fn split_solids(mesh: &Mesh) -> Vec<Mesh> {
     if count <= 1 {
         return vec![mesh.clone()];
     }
-    solid_groups(mesh, &comp, count)
-        .iter()
-        .map(|g| mesh.extract(g))
-        .collect()
+    parts(mesh, &solid_groups(mesh, &comp, count))
 }
 
 /// [`split_solids`] that takes the mesh, so a connected one is not copied.
@@ -153,10 +148,7 @@ pub(crate) fn into_solids(mesh: Mesh) -> Vec<Mesh> {
         return vec![mesh];
     }
     let (comp, count) = triangle_components(&mesh);
-    solid_groups(&mesh, &comp, count)
-        .iter()
-        .map(|g| mesh.extract(g))
-        .collect()
+    parts(&mesh, &solid_groups(&mesh, &comp, count))
 }
 
 /// The components' triangles with each cavity merged into the smallest outward component
