@@ -68,6 +68,8 @@ pub struct FractureArgs {
     /// Repair first (merge vertices, drop bad faces, orient, close holes).
     #[arg(long)]
     pub repair: bool,
+    #[command(flatten)]
+    pub weld: crate::WeldArgs,
     /// Break all objects of the file as one solid instead of each on its own.
     #[arg(long)]
     pub merge: bool,
@@ -186,13 +188,14 @@ pub fn run_job(
     if !(args.density.is_finite() && args.density > 0.0) {
         return Err(format!("--density {}: must be positive", args.density));
     }
+    let weld = args.weld.weld()?;
     let mut scene = load(input)?;
     if args.repair {
-        repair_scene(
-            input,
-            &mut scene,
-            shardkit::RepairOptions::default().max_hole_edges,
-        )?;
+        let options = shardkit::RepairOptions {
+            weld,
+            ..shardkit::RepairOptions::default()
+        };
+        repair_scene(input, &mut scene, &options)?;
     }
     let targets: Vec<(String, shardkit::Mesh)> = if args.merge && scene.objects.len() > 1 {
         let name = Path::new(input)
@@ -210,7 +213,7 @@ pub fn run_job(
     let start = Instant::now();
     let mut objects = Vec::new();
     for (name, mesh) in targets {
-        let solid = Solid::new(mesh).map_err(|e| {
+        let solid = Solid::with_options(mesh, &shardkit::SolidOptions { weld }).map_err(|e| {
             let what = if single {
                 String::new()
             } else {

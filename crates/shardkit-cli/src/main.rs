@@ -20,7 +20,7 @@ use fracture_job::FractureArgs;
 use serde_json::{json, Value};
 use shardkit::{
     builtin, check_closed, check_degenerate, inspect, plane_split, split_solids, volume,
-    CutOptions, Mesh, MeshReport, Plane, RepairOptions,
+    CutOptions, Mesh, MeshReport, Plane, RepairOptions, RepairReport, Weld,
 };
 use shardkit_io::{read_scene, repair_mesh, write_pieces, Group, Object, Piece, Scene};
 use std::path::{Path, PathBuf};
@@ -36,6 +36,52 @@ use std::time::Instant;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+}
+
+/// How input meshes are welded before they are checked or broken.
+#[derive(Clone, Copy, Debug, Default, clap::Args)]
+pub struct WeldArgs {
+    /// Weld positions within this distance (per coordinate) instead of the default,
+    /// 2 × f32 epsilon × the largest coordinate; 0 joins only equal positions.
+    #[arg(long, value_name = "T", conflicts_with = "no_weld")]
+    pub weld_tolerance: Option<f32>,
+    /// Use the mesh exactly as it is: no welding of positions that differ by rounding,
+    /// no removal of collapsed or duplicate triangles.
+    #[arg(long)]
+    pub no_weld: bool,
+}
+
+impl WeldArgs {
+    /// The core's weld setting these arguments ask for.
+    pub fn weld(&self) -> Result<Weld, String> {
+        match (self.no_weld, self.weld_tolerance) {
+            (true, _) => Ok(Weld::Off),
+            (false, None) => Ok(Weld::Auto),
+            (false, Some(t)) if t.is_finite() && t >= 0.0 => Ok(Weld::Within(t)),
+            (false, Some(t)) => Err(format!(
+                "--weld-tolerance {t}: must be a finite distance, 0 or more"
+            )),
+        }
+    }
+}
+
+/// One line on what welding changed, or `None` if nothing.
+pub(crate) fn welding_summary(r: &RepairReport) -> Option<String> {
+    (!r.is_empty()).then(|| {
+        format!(
+            "welding joined {} points, removed {} collapsed and {} duplicate triangles, split {} slivers",
+            r.points_welded, r.collapsed_removed, r.duplicates_removed, r.slivers_split
+        )
+    })
+}
+
+pub(crate) fn welding_json(r: &RepairReport) -> Value {
+    json!({
+        "points_welded": r.points_welded,
+        "collapsed_removed": r.collapsed_removed,
+        "duplicates_removed": r.duplicates_removed,
+        "slivers_split": r.slivers_split,
+    })
 }
 
 #[derive(Subcommand)]
@@ -59,6 +105,8 @@ enum Command {
         /// Repair first (merge vertices, drop bad faces, orient, close holes).
         #[arg(long)]
         repair: bool,
+        #[command(flatten)]
+        weld: WeldArgs,
         /// Print the result as JSON.
         #[arg(long)]
         json: bool,
@@ -90,6 +138,8 @@ enum Command {
         /// Exit with status 1 unless every object is closed, oriented and non-degenerate.
         #[arg(long)]
         strict: bool,
+        #[command(flatten)]
+        weld: WeldArgs,
         /// Print the report as JSON.
         #[arg(long)]
         json: bool,
@@ -105,6 +155,8 @@ enum Command {
         /// Largest hole, in boundary edges, to close.
         #[arg(long, default_value_t = 1000)]
         max_hole_edges: usize,
+        #[command(flatten)]
+        weld: WeldArgs,
         /// Print the result as JSON.
         #[arg(long)]
         json: bool,
@@ -165,11 +217,11 @@ pub(crate) fn load(input: &str) -> Result<Scene, String> {
 pub(crate) fn repair_scene(
     input: &str,
     scene: &mut Scene,
-    max_hole_edges: usize,
+    options: &RepairOptions,
 ) -> Result<Vec<shardkit_io::FullRepairReport>, String> {
     let mut reports = Vec::new();
     for o in &mut scene.objects {
-        let (m, r) = repair_mesh(&o.mesh, &RepairOptions { max_hole_edges })
+        let (m, r) = repair_mesh(&o.mesh, options)
             .map_err(|e| format!("{input}: object {:?}: {e}", o.name))?;
         o.mesh = m;
         reports.push(r);
@@ -237,14 +289,20 @@ pub(crate) fn print_json(v: &Value) -> Result<(), String> {
     Ok(())
 }
 
-fn validate(input: &str, strict: bool, json: bool) -> Result<bool, String> {
-    // A file of several objects (pieces) is valid when every object is.
+fn validate(input: &str, strict: bool, weld: Weld, json: bool) -> Result<bool, String> {
+    // A file of several objects (pieces) is valid when every object is, as welded.
     let scene = load(input)?;
+    let welded: Vec<(Mesh, RepairReport)> = scene
+        .objects
+        .iter()
+        .map(|o| shardkit::weld(&o.mesh, weld))
+        .collect();
     let reports: Vec<(String, MeshReport, Vec<String>)> = scene
         .objects
         .iter()
-        .map(|o| {
-            let r = inspect(&o.mesh);
+        .zip(&welded)
+        .map(|(o, (m, _))| {
+            let r = inspect(m);
             let p = problems(&r);
             (o.name.clone(), r, p)
         })
@@ -253,11 +311,13 @@ fn validate(input: &str, strict: bool, json: bool) -> Result<bool, String> {
     if json {
         let objs: Vec<Value> = reports
             .iter()
-            .map(|(n, r, p)| {
+            .zip(&welded)
+            .map(|((n, r, p), (_, w))| {
                 let mut v = report_json(r);
                 v["name"] = json!(n);
                 v["problems"] = json!(p);
                 v["warnings"] = json!(warnings(r));
+                v["welding"] = welding_json(w);
                 v
             })
             .collect();
@@ -279,7 +339,7 @@ fn validate(input: &str, strict: bool, json: bool) -> Result<bool, String> {
         print_json(&v)?;
     } else {
         outln!("{input}: {} object(s)", reports.len());
-        for (n, r, probs) in &reports {
+        for ((n, r, probs), (_, w)) in reports.iter().zip(&welded) {
             outln!(
                 "  {n}: {} vertices ({} positions), {} triangles, {} component(s)",
                 r.vertices,
@@ -287,6 +347,9 @@ fn validate(input: &str, strict: bool, json: bool) -> Result<bool, String> {
                 r.triangles,
                 r.components
             );
+            if let Some(line) = welding_summary(w) {
+                outln!("    {line}");
+            }
             outln!(
                 "    closed: {}, oriented: {}, volume: {:.6e}",
                 yes(r.closed),
@@ -305,9 +368,9 @@ fn validate(input: &str, strict: bool, json: bool) -> Result<bool, String> {
     Ok(!strict || ok)
 }
 
-fn repair(input: &str, output: &Path, max_hole_edges: usize, json: bool) -> Result<bool, String> {
+fn repair(input: &str, output: &Path, options: &RepairOptions, json: bool) -> Result<bool, String> {
     let mut scene = load(input)?;
-    let reports = repair_scene(input, &mut scene, max_hole_edges)?;
+    let reports = repair_scene(input, &mut scene, options)?;
     let group = Group {
         name: "repaired".into(),
         pieces: scene
@@ -332,6 +395,9 @@ fn repair(input: &str, output: &Path, max_hole_edges: usize, json: bool) -> Resu
         let mut v = json!({
             "input": input,
             "output": output.display().to_string(),
+            "points_welded": sum(|r| r.points_welded),
+            "collapsed_removed": sum(|r| r.collapsed_removed),
+            "slivers_split": sum(|r| r.slivers_split),
             "vertices_merged": sum(|r| r.vertices_merged),
             "degenerate_removed": sum(|r| r.degenerate_removed),
             "duplicates_removed": sum(|r| r.duplicates_removed),
@@ -351,7 +417,8 @@ fn repair(input: &str, output: &Path, max_hole_edges: usize, json: bool) -> Resu
         print_json(&v)?;
     } else {
         outln!(
-            "{input}: merged {} vertices, removed {} degenerate and {} duplicate triangles, flipped {}, closed {} holes ({} triangles), left {} open",
+            "{input}: welded {} points, removed {} collapsed triangles, split {} slivers, merged {} vertices, removed {} degenerate and {} duplicate triangles, flipped {}, closed {} holes ({} triangles), left {} open",
+            sum(|r| r.points_welded), sum(|r| r.collapsed_removed), sum(|r| r.slivers_split),
             sum(|r| r.vertices_merged), sum(|r| r.degenerate_removed), sum(|r| r.duplicates_removed),
             sum(|r| r.triangles_flipped), sum(|r| r.holes_closed), sum(|r| r.triangles_added), sum(|r| r.holes_left)
         );
@@ -375,13 +442,19 @@ fn slice(
     output: Option<&Path>,
     keep_islands: bool,
     do_repair: bool,
+    weld: Weld,
     json: bool,
 ) -> Result<bool, String> {
     let mut scene = load(input)?;
     if do_repair {
-        repair_scene(input, &mut scene, RepairOptions::default().max_hole_edges)?;
+        let options = RepairOptions {
+            weld,
+            ..RepairOptions::default()
+        };
+        repair_scene(input, &mut scene, &options)?;
     }
-    let mesh = scene.merged().map_err(|e| format!("{input}: {e}"))?;
+    let (mesh, welding) =
+        shardkit::weld(&scene.merged().map_err(|e| format!("{input}: {e}"))?, weld);
     check_closed(&mesh)
         .map_err(|e| format!("{input}: {e}; the cut needs a closed mesh (try --repair)"))?;
     check_degenerate(&mesh).map_err(|e| format!("{input}: {e} (try --repair)"))?;
@@ -431,6 +504,7 @@ fn slice(
             "input": input,
             "plane": [px, py, pz, nx, ny, nz],
             "cut_ms": ms,
+            "welding": welding_json(&welding),
             "input_volume": input_volume,
             "pieces_volume": total,
             "volume_relative_error": rel,
@@ -449,6 +523,9 @@ fn slice(
             mesh.triangle_count(),
             pieces.len()
         );
+        if let Some(line) = welding_summary(&welding) {
+            outln!("  {line}");
+        }
         for ((n, _), r) in pieces.iter().zip(&reports) {
             let pr = problems(r);
             outln!(
@@ -493,8 +570,9 @@ fn run(cli: Cli) -> Result<bool, String> {
         Command::Validate {
             input,
             strict,
+            weld,
             json,
-        } => validate(&input, strict, json),
+        } => validate(&input, strict, weld.weld()?, json),
         Command::Fracture {
             input,
             args,
@@ -514,14 +592,24 @@ fn run(cli: Cli) -> Result<bool, String> {
             input,
             output,
             max_hole_edges,
+            weld,
             json,
-        } => repair(&input, &output, max_hole_edges, json),
+        } => repair(
+            &input,
+            &output,
+            &RepairOptions {
+                max_hole_edges,
+                weld: weld.weld()?,
+            },
+            json,
+        ),
         Command::Slice {
             input,
             plane,
             output,
             keep_islands,
             repair: do_repair,
+            weld,
             json,
         } => slice(
             &input,
@@ -529,6 +617,7 @@ fn run(cli: Cli) -> Result<bool, String> {
             output.as_deref(),
             keep_islands,
             do_repair,
+            weld.weld()?,
             json,
         ),
     }

@@ -6,12 +6,18 @@
 //! neighbour that uses the shared edge in the same direction; it works on point ids,
 //! never on coordinates, except for the sign of each closed component's volume.
 
-use shardkit::{repair, Mesh, MeshBuffers, RepairError, RepairOptions};
+use shardkit::{repair, Mesh, MeshBuffers, RepairError, RepairOptions, Weld};
 use std::collections::HashMap;
 
 /// What [`repair_mesh`] did.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct FullRepairReport {
+    /// Points joined into another by welding (positions within the weld tolerance).
+    pub points_welded: usize,
+    /// Triangles that welding collapsed to an edge or a point, removed.
+    pub collapsed_removed: usize,
+    /// Zero-area triangles of three distinct points, removed by splitting a neighbour.
+    pub slivers_split: usize,
     /// Vertices removed because another had the same position, normal and UV.
     pub vertices_merged: usize,
     /// Zero-area triangles removed.
@@ -165,9 +171,10 @@ pub fn orient_coherently(mesh: &Mesh) -> (Mesh, usize) {
     }
 }
 
-/// Merges vertices, drops degenerate and duplicate faces, orients coherently, closes
-/// holes of at most `options.max_hole_edges` edges, and orients closed components
-/// outward.
+/// Welds points (`options.weld`), merges vertices, drops degenerate and duplicate
+/// faces, orients coherently, closes holes of at most `options.max_hole_edges` edges,
+/// and orients closed components outward. Welding comes first, so a seam that differs
+/// by rounding is joined rather than filled as a hole.
 ///
 /// # Errors
 /// [`RepairError::NothingLeft`] when every triangle is degenerate or a duplicate.
@@ -175,14 +182,29 @@ pub fn repair_mesh(
     mesh: &Mesh,
     options: &RepairOptions,
 ) -> Result<(Mesh, FullRepairReport), RepairError> {
-    let (merged, vertices_merged) = merge_vertices(mesh);
-    let (dropped, first) = repair(&merged, &RepairOptions { max_hole_edges: 0 })?;
-    let (oriented, flips_before) = orient_coherently(&dropped);
-    let (closed, second) = repair(&oriented, options)?;
+    let (dropped, first) = repair(
+        mesh,
+        &RepairOptions {
+            max_hole_edges: 0,
+            weld: options.weld,
+        },
+    )?;
+    let (merged, vertices_merged) = merge_vertices(&dropped);
+    let (oriented, flips_before) = orient_coherently(&merged);
+    let (closed, second) = repair(
+        &oriented,
+        &RepairOptions {
+            weld: Weld::Off,
+            ..*options
+        },
+    )?;
     let (out, flips_after) = orient_coherently(&closed);
     Ok((
         out,
         FullRepairReport {
+            points_welded: first.points_welded,
+            collapsed_removed: first.collapsed_removed,
+            slivers_split: first.slivers_split,
             vertices_merged,
             degenerate_removed: first.degenerate_removed + second.degenerate_removed,
             duplicates_removed: first.duplicates_removed + second.duplicates_removed,

@@ -56,6 +56,7 @@ mod self_intersections;
 mod solid;
 mod voronoi_cells;
 mod voronoi_fracture;
+mod weld;
 
 pub mod builtin;
 
@@ -86,6 +87,7 @@ pub use point_in_mesh::PointInMesh;
 pub use predicates::Sign;
 pub use repair::{repair, RepairError, RepairOptions, RepairReport};
 pub use self_intersections::self_intersections;
-pub use solid::Solid;
+pub use solid::{Solid, SolidOptions};
 pub use voronoi_cells::{voronoi_cells, VoronoiCell, VoronoiError};
 pub use voronoi_fracture::{fracture_voronoi, voronoi_sites, Sites, VoronoiOptions};
+pub use weld::{weld, Weld};

@@ -2,8 +2,9 @@
 //!
 //! The documented choice for open input: [`plane_split`](crate::plane_split) needs a
 //! closed mesh for capped pieces, so an open mesh is either cut without caps
-//! (`CutOptions { caps: None }`) or repaired first. `repair` drops degenerate and
-//! duplicate triangles, then closes every hole of at most `max_hole_edges` edges: the
+//! (`CutOptions { caps: None }`) or repaired first. `repair` welds points first (as a
+//! [`Solid`](crate::Solid) does, so seams that differ by rounding are joined, never
+//! filled), drops degenerate and duplicate triangles, then closes every hole of at most `max_hole_edges` edges: the
 //! hole's loop is projected on its Newell plane and triangulated by the constrained
 //! Delaunay triangulation, or, if that projection folds over, fanned from its centroid.
 //! A hole whose fill would have a zero-area triangle (a collinear loop) is left open. It
@@ -14,6 +15,7 @@ use crate::invariants::is_degenerate;
 use crate::mesh::{FastMap, Mesh, MeshParts};
 use crate::plane::{cross, dot, norm, scale, sub};
 use crate::predicates;
+use crate::weld::{self, Weld};
 use std::collections::HashSet;
 use std::fmt;
 
@@ -22,22 +24,36 @@ use std::fmt;
 pub struct RepairOptions {
     /// Holes with at most this many boundary edges are closed; larger ones stay open.
     pub max_hole_edges: usize,
+    /// How points are welded first, so that a seam split by rounding is joined, not
+    /// filled as a hole ([`Weld::Auto`] unless set).
+    pub weld: Weld,
 }
 
 impl Default for RepairOptions {
     fn default() -> Self {
         RepairOptions {
             max_hole_edges: 1000,
+            weld: Weld::Auto,
         }
     }
 }
 
-/// What [`repair`] did.
+/// What [`repair`], or the welding of [`Solid::with_options`](crate::Solid::with_options),
+/// changed.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct RepairReport {
-    /// Zero-area triangles removed.
+    /// Points joined into another because their positions were within the weld
+    /// tolerance.
+    pub points_welded: usize,
+    /// Triangles removed because two of their corners are one point (after welding).
+    pub collapsed_removed: usize,
+    /// Zero-area triangles with three distinct collinear points, removed by splitting
+    /// the neighbour across their long edge.
+    pub slivers_split: usize,
+    /// Zero-area triangles removed (by [`repair`]).
     pub degenerate_removed: usize,
-    /// Triangles removed because another used the same three points.
+    /// Triangles removed because another used the same three points (or, when welding,
+    /// the same three in reverse: both go).
     pub duplicates_removed: usize,
     /// Holes closed.
     pub holes_closed: usize,
@@ -70,9 +86,24 @@ impl fmt::Display for RepairError {
 
 impl std::error::Error for RepairError {}
 
+impl RepairReport {
+    /// Whether nothing was changed.
+    pub fn is_empty(&self) -> bool {
+        *self == RepairReport::default()
+    }
+}
+
 /// Repairs a mesh as the module docs say, and reports what it did.
 pub fn repair(mesh: &Mesh, options: &RepairOptions) -> Result<(Mesh, RepairReport), RepairError> {
     let mut report = RepairReport::default();
+    let welded;
+    let mesh = match weld::tolerance(mesh, options.weld) {
+        Some(tol) => {
+            welded = weld::weld_within(mesh.clone(), tol, &mut report);
+            &welded
+        }
+        None => mesh,
+    };
     let mut seen: HashSet<[u32; 3], std::hash::BuildHasherDefault<crate::mesh::FastHasher>> =
         HashSet::default();
     let mut keep = Vec::with_capacity(mesh.triangles.len());

@@ -3,6 +3,16 @@
 
 use crate::invariants::{check_closed, check_degenerate, check_outward, InvariantError};
 use crate::mesh::Mesh;
+use crate::repair::RepairReport;
+use crate::weld::{self, Weld};
+
+/// Options of [`Solid::with_options`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SolidOptions {
+    /// How the input is welded and cleaned before it is checked ([`Weld::Auto`] unless
+    /// set).
+    pub weld: Weld,
+}
 
 /// A closed, consistently oriented, edge-manifold mesh without degenerate triangles that
 /// bounds a volume with its faces outward (no flat component): the input that fracture
@@ -12,11 +22,13 @@ use crate::mesh::Mesh;
 #[derive(Clone, Debug, PartialEq)]
 pub struct Solid {
     mesh: Mesh,
+    welding: RepairReport,
 }
 
 impl Solid {
-    /// Checks `mesh` ([`check_closed`], [`check_degenerate`], [`check_outward`]) and wraps
-    /// it.
+    /// Welds `mesh` with the default tolerance ([`Weld::Auto`]), then checks it
+    /// ([`check_closed`], [`check_degenerate`], [`check_outward`]) and wraps it.
+    /// [`Solid::welding`] says what welding changed.
     ///
     /// It does not look for a surface passing through itself
     /// ([`crate::check_self_intersections`] does, at four to five times the cost; the
@@ -25,16 +37,38 @@ impl Solid {
     /// [`crate::CutError::SelfIntersecting`] and fracture tries other planes; no piece
     /// comes out open, flat or inside out.
     pub fn new(mesh: Mesh) -> Result<Solid, InvariantError> {
+        Solid::with_options(mesh, &SolidOptions::default())
+    }
+
+    /// [`Solid::new`] with the welding of `options` (see the `weld` module: points within
+    /// the tolerance joined, collapsed, duplicate and sliver triangles removed), or none
+    /// with [`Weld::Off`]. A mesh that is open or non-manifold after welding keeps the
+    /// error it had.
+    pub fn with_options(mesh: Mesh, options: &SolidOptions) -> Result<Solid, InvariantError> {
+        let mut welding = RepairReport::default();
+        let mesh = match weld::tolerance(&mesh, options.weld) {
+            Some(tol) => weld::weld_within(mesh, tol, &mut welding),
+            None => mesh,
+        };
         check_closed(&mesh)?;
         check_degenerate(&mesh)?;
         check_outward(&mesh)?;
-        Ok(Solid { mesh })
+        Ok(Solid { mesh, welding })
     }
 
     /// Wraps a mesh that is closed by construction (a piece of a `Solid`'s cut).
     pub(crate) fn trusted(mesh: Mesh) -> Solid {
         debug_assert_eq!(check_closed(&mesh), Ok(()));
-        Solid { mesh }
+        Solid {
+            mesh,
+            welding: RepairReport::default(),
+        }
+    }
+
+    /// What welding changed when this solid was made from its input (nothing, for a
+    /// fragment).
+    pub fn welding(&self) -> &RepairReport {
+        &self.welding
     }
 
     /// The mesh.
