@@ -279,22 +279,21 @@ def make():
     p, t = cube_mesh
     collapsed = (list(p) + [(0.1, 0.2, 0.3)], list(t) + [(8, 8, 8)])
     entry("zero_area_collapsed.obj", obj(collapsed, "a cube and a triangle 9 9 9"),
-          "a zero-area triangle (one point three times) beside a closed cube",
-          solid=err("triangle 12 has zero area"), wasm=wasm_err("InvariantError", "triangle 12 has zero area"))
+          "a zero-area triangle (one point three times) beside a closed cube: dropped as collapsed when the solid is made",
+          wasm="ok")
     p, t = tet
     m = tuple((p[0][k] + p[2][k]) / 2 for k in range(3))  # midpoint of edge 0-2
     sliver_p = list(p) + [m]
     # Face (0, 2, 1) becomes (0, 4, 1) and (4, 2, 1); (4, 0, 2) closes the seam.
     sliver_t = [(0, 4, 1), (4, 2, 1), (4, 0, 2), (0, 1, 3), (0, 3, 2), (1, 2, 3)]
     entry("zero_area_sliver.obj", obj((sliver_p, sliver_t), "a collinear triangle closing a T-junction"),
-          "a zero-area (collinear) triangle in a closed mesh", solid=err("triangle 2 has zero area"),
-          repair=err(OPEN), wasm=wasm_err("InvariantError", "triangle 2 has zero area"))
+          "a zero-area (collinear) triangle in a closed mesh: removed by splitting its neighbour when the solid is made",
+          wasm="ok")
 
     # Duplicate triangles.
     p, t = cube_mesh
     entry("duplicate_triangle.obj", obj((p, list(t) + [t[3]]), "a cube with triangle 4 twice"),
-          "a duplicated triangle", solid=err("non-manifold"),
-          wasm=wasm_err("InvariantError", "non-manifold"))
+          "a duplicated triangle: one copy dropped when the solid is made", wasm="ok")
 
     # Non-manifold edges and vertices.
     p, t = tet

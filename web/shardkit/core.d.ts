@@ -155,13 +155,47 @@ export interface MeshReport {
   oriented: boolean;
 }
 
-/** A mesh checked once to be a solid, then broken as often as needed. */
+/**
+ * How a mesh is welded when a Solid is made (`new Solid`, `prepare`, the one-call
+ * `fracture`, `World.add`): positions that are one point in all but rounding become one
+ * point (one position, bit for bit, in every output), and the triangles that welding
+ * collapses, duplicates or flattens go; each vertex keeps its own normal and UV, so seams
+ * stay split. three.js's Sphere, Torus, Cylinder, Cone and Capsule need it.
+ */
+export interface SolidOptions {
+  /** `true` (default): within 2 · f32 epsilon · the largest |coordinate| per coordinate
+   * (-0 and +0 are one point); a number of 0 or more: within that absolute distance per
+   * coordinate (0: equal positions only); `false`: no welding and no clean-up, the mesh
+   * must be a solid as it is. Anything else (negative, NaN, infinite, another type)
+   * throws OptionsError. */
+  weld?: boolean | number;
+}
+
+/** What welding changed when a Solid was made (`solid.welding`); all 0 for a mesh it left as it was. */
+export interface WeldReport {
+  /** Points joined into another (their positions were within the tolerance). */
+  readonly pointsWelded: number;
+  /** Triangles removed because two of their corners became one point. */
+  readonly collapsedRemoved: number;
+  /** Triangles removed because another used the same three points (or the same three in
+   * reverse: both go). */
+  readonly duplicatesRemoved: number;
+  /** Zero-area triangles of three distinct collinear points, removed by splitting the
+   * neighbour across their long edge. */
+  readonly sliversSplit: number;
+}
+
+/** A mesh welded and checked once to be a solid, then broken as often as needed. */
 export class Solid {
-  /** Throws MeshError or InvariantError. */
-  constructor(mesh: MeshArrays);
+  /** Welds the mesh (SolidOptions) and checks it: throws MeshError, OptionsError or
+   * InvariantError (open, non-manifold, … once welded). */
+  constructor(mesh: MeshArrays, options?: SolidOptions);
   readonly vertexCount: number;
   readonly triangleCount: number;
-  /** Throws OptionsError or FractureError. */
+  /** What welding changed. */
+  readonly welding: WeldReport;
+  /** Throws OptionsError (also for `weld`: the solid was welded when it was made) or
+   * FractureError. */
   fracture(options?: RawFractureOptions): PackedMeshes;
   /**
    * The part below the plane through `point` with `normal` (the side the normal points
@@ -175,9 +209,9 @@ export class Solid {
   dispose(): void;
 }
 
-/** Checks and breaks a mesh in one call. */
-export function fractureArrays(mesh: MeshArrays, options?: RawFractureOptions): PackedMeshes;
-/** Throws InvariantError unless the mesh is closed and consistently oriented. */
+/** Welds, checks and breaks a mesh in one call (`weld` as `new Solid`'s). */
+export function fractureArrays(mesh: MeshArrays, options?: RawFractureOptions & SolidOptions): PackedMeshes;
+/** Throws InvariantError unless the mesh is closed and consistently oriented as it is (unwelded). */
 export function checkClosedArrays(mesh: Pick<MeshArrays, 'positions' | 'indices'>): void;
 /** Every kind of problem of a mesh at once. */
 export function inspectArrays(mesh: Pick<MeshArrays, 'positions' | 'indices'>): MeshReport;

@@ -1,6 +1,6 @@
 // Types of `shardkit`: fracture for three.js.
 import type { BufferGeometry, Euler, Group, Material, Object3D, Quaternion, Vector3 } from 'three';
-import type { MeshArrays, MeshReport, PackedMeshes, Point3, RawFractureOptions } from './core.js';
+import type { MeshArrays, MeshReport, PackedMeshes, Point3, RawFractureOptions, SolidOptions, WeldReport } from './core.js';
 
 export * from './core.js';
 
@@ -30,23 +30,28 @@ export interface FragmentInfo {
  * Breaks a closed BufferGeometry into fragment geometries: outside faces in the input's
  * material groups (0 without groups), inside faces in `insideMaterialIndex` (1), and
  * `userData.shardkit` (FragmentInfo). Attributes of all fragments share one buffer each.
- * Throws a ShardkitError for bad input.
+ * The geometry is welded first (`weld`, see SolidOptions). Throws a ShardkitError for
+ * bad input.
  */
-export function fracture(geometry: BufferGeometry, options?: FractureOptions): BufferGeometry[];
+export function fracture(geometry: BufferGeometry, options?: FractureOptions & SolidOptions): BufferGeometry[];
 
-/** A geometry checked once, to break it again and again. */
+/** A geometry welded and checked once, to break it again and again. */
 export class PreparedGeometry {
-  constructor(geometry: BufferGeometry);
+  constructor(geometry: BufferGeometry, options?: SolidOptions);
   readonly vertexCount: number;
   readonly triangleCount: number;
+  /** What welding changed. */
+  readonly welding: WeldReport;
+  /** Throws OptionsError for `weld` (the geometry was welded when prepared). */
   fracture(options?: FractureOptions): BufferGeometry[];
   dispose(): void;
 }
 
-/** Checks a geometry once (throws MeshError or InvariantError). */
-export function prepare(geometry: BufferGeometry): PreparedGeometry;
+/** Welds and checks a geometry once (throws MeshError, OptionsError or InvariantError). */
+export function prepare(geometry: BufferGeometry, options?: SolidOptions): PreparedGeometry;
 
-/** Throws InvariantError unless the geometry (or arrays) is closed and consistently oriented. */
+/** Throws InvariantError unless the geometry (or arrays) is closed and consistently
+ * oriented as it is (unwelded: `prepare(geometry).welding` says what welding changes). */
 export function checkClosed(mesh: BufferGeometry | Pick<MeshArrays, 'positions' | 'indices'>): void;
 /** Every kind of problem of a geometry (or arrays) at once. */
 export function inspect(mesh: BufferGeometry | Pick<MeshArrays, 'positions' | 'indices'>): MeshReport;
@@ -71,6 +76,8 @@ export function defaultInsideMaterialIndex(geometry: BufferGeometry): number;
 export class WorkerSolid {
   readonly vertexCount: number;
   readonly triangleCount: number;
+  /** What welding changed, in the worker. */
+  readonly welding: WeldReport;
   /** The worker's time for the last fracture, in ms. */
   lastMs?: number;
   fracture(options?: FractureOptions): Promise<BufferGeometry[]>;
@@ -84,15 +91,15 @@ export class WorkerSolid {
  */
 export class ShardkitWorker {
   constructor();
-  prepare(geometry: BufferGeometry): Promise<WorkerSolid>;
-  fracture(geometry: BufferGeometry, options?: FractureOptions): Promise<BufferGeometry[]>;
+  prepare(geometry: BufferGeometry, options?: SolidOptions): Promise<WorkerSolid>;
+  fracture(geometry: BufferGeometry, options?: FractureOptions & SolidOptions): Promise<BufferGeometry[]>;
   /** `warmUp()` in the worker; resolves with its time in ms. */
   warmUp(): Promise<number>;
   terminate(): void;
 }
 
 /** `fracture` in a worker shared by every call. */
-export function fractureInWorker(geometry: BufferGeometry, options?: FractureOptions): Promise<BufferGeometry[]>;
+export function fractureInWorker(geometry: BufferGeometry, options?: FractureOptions & SolidOptions): Promise<BufferGeometry[]>;
 
 /**
  * The part of a closed geometry below the plane through `point` with `normal`, closed by
@@ -103,7 +110,7 @@ export function cutBelow(
   geometry: BufferGeometry,
   point: Point3Like,
   normal: Point3Like,
-  options?: { insideMaterialIndex?: number },
+  options?: { insideMaterialIndex?: number } & SolidOptions,
 ): BufferGeometry;
 
 /** A point or vector: an array, a typed array, or { x, y, z } (as THREE.Vector3). */
@@ -211,8 +218,8 @@ export interface MaterialOptions {
   decals?: boolean | DecalStyle;
 }
 
-/** Where an object goes. */
-export interface Placement {
+/** Where an object goes, and how its geometry is welded (`weld`, as `prepare`'s). */
+export interface Placement extends SolidOptions {
   position?: Point3Like;
   /** Also accepted as `quaternion`. */
   rotation?: RotationLike;

@@ -43,7 +43,12 @@ struct Cli {
 pub struct WeldArgs {
     /// Weld positions within this distance (per coordinate) instead of the default,
     /// 2 × f32 epsilon × the largest coordinate; 0 joins only equal positions.
-    #[arg(long, value_name = "T", conflicts_with = "no_weld")]
+    #[arg(
+        long,
+        value_name = "T",
+        conflicts_with = "no_weld",
+        allow_hyphen_values = true
+    )]
     pub weld_tolerance: Option<f32>,
     /// Use the mesh exactly as it is: no welding of positions that differ by rounding,
     /// no removal of collapsed or duplicate triangles.

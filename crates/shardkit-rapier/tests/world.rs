@@ -988,3 +988,63 @@ fn a_hit_is_located_on_the_surface_of_what_was_hit() {
         );
     }
 }
+
+/// Issue 18: the world takes the meshes a user brings. Every three.js and Blender mesh of
+/// `corpus/real` (seams that differ by rounding, collapsed pole triangles) becomes a
+/// destructible through `Solid::new`'s welding and breaks at a hit into closed fragment
+/// bodies whose masses add up to the welded input's.
+#[test]
+fn real_meshes_are_accepted_and_break_with_their_mass() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../corpus/real");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "obj" || x == "glb"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 24);
+    for path in files {
+        let name = path.display().to_string();
+        let scene = shardkit_io::read_scene(&path).unwrap();
+        let solid = Solid::new(scene.merged().unwrap()).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let mut w = world(Budgets {
+            tiny: TinyFragments::Keep,
+            ..Default::default()
+        });
+        let (lo, hi) = solid.mesh().bounds();
+        let centre = [0, 1, 2].map(|k| 0.5 * (lo[k] + hi[k]));
+        let size = (0..3).map(|k| (hi[k] - lo[k]) as f64).fold(0.0, f64::max);
+        let material = Material {
+            density: 500.0,
+            breakage: Breakage::Voronoi {
+                pieces: 8,
+                radius: size,
+                falloff: 0.0,
+            },
+            ..Default::default()
+        };
+        let id = w
+            .add_destructible(solid, [0.0; 3], IDENTITY, Motion::Fixed, material)
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let before = w.total_mass();
+        w.break_at(id, centre, [0.0; 3]).unwrap();
+        let r = w.step();
+        assert_eq!(r.fractures.len(), 1, "{name}: {r:?}");
+        let f = &r.fractures[0];
+        assert!(
+            f.fragments.len() >= 2,
+            "{name}: {} fragments",
+            f.fragments.len()
+        );
+        for id in &f.fragments {
+            for m in &w.object(*id).unwrap().meshes {
+                check_closed(m).unwrap_or_else(|e| panic!("{name}: {e}"));
+            }
+        }
+        let after = w.total_mass();
+        assert!(
+            (after - before).abs() <= 1e-5 * before,
+            "{name}: {before} → {after}"
+        );
+    }
+}

@@ -16,11 +16,14 @@ pub struct JsSolid {
 
 #[wasm_bindgen(js_class = Solid)]
 impl JsSolid {
-    /// Checks flat buffers (3 floats per position and normal, 2 per UV, 3 indices per
-    /// triangle, one material per triangle; `undefined` for none) and keeps the solid.
+    /// Welds and checks flat buffers (3 floats per position and normal, 2 per UV, 3
+    /// indices per triangle, one material per triangle; `undefined` for none) and keeps
+    /// the solid. `options` (`undefined` for the defaults) is `{ weld }`: `true` (the
+    /// default) joins positions equal to within rounding at the mesh's scale, `false`
+    /// nothing, a number of 0 or more those within that distance (the core's `Weld`).
     ///
-    /// Throws `MeshError` for buffers that make no mesh, `InvariantError` for a mesh
-    /// that is not a solid.
+    /// Throws `MeshError` for buffers that make no mesh, `OptionsError` for bad options,
+    /// `InvariantError` for a mesh that is not a solid once welded.
     #[wasm_bindgen(constructor)]
     pub fn new(
         positions: &[f32],
@@ -28,17 +31,18 @@ impl JsSolid {
         uvs: Option<Vec<f32>>,
         indices: &[u32],
         materials: Option<Vec<u32>>,
+        options: &JsValue,
     ) -> Result<JsSolid, JsValue> {
-        let mesh = input::mesh(
-            positions,
-            normals.as_deref(),
-            uvs.as_deref(),
-            indices,
-            materials.as_deref(),
-        )?;
-        Ok(JsSolid {
-            solid: shardkit::Solid::new(mesh).map_err(BindError::from)?,
-        })
+        let options = options::solid_options(&value::from_js(options)?)?;
+        Ok(JsSolid::with_options(
+            positions, normals, uvs, indices, materials, &options,
+        )?)
+    }
+
+    /// What welding changed when the solid was made.
+    #[wasm_bindgen(getter)]
+    pub fn welding(&self) -> WeldReport {
+        WeldReport::from(self.solid.welding())
     }
 
     /// Breaks the solid by `options` (see the npm package's `FractureOptions`).
@@ -67,7 +71,13 @@ impl JsSolid {
                 "nothing of the solid lies below the plane",
             )
         })?;
-        Ok(JsSolid::from_solid(shardkit::Solid::new(below)?))
+        // A piece of a solid's cut is a solid as it is: welded already, checked again.
+        let as_is = shardkit::SolidOptions {
+            weld: shardkit::Weld::Off,
+        };
+        Ok(JsSolid::from_solid(shardkit::Solid::with_options(
+            below, &as_is,
+        )?))
     }
 
     /// The solid's mesh, packed (one mesh).
@@ -89,6 +99,31 @@ impl JsSolid {
 }
 
 impl JsSolid {
+    /// Welds and checks flat buffers as `options` say (see the constructor).
+    ///
+    /// # Errors
+    /// [`crate::ErrorKind::Mesh`] for buffers that make no mesh,
+    /// [`crate::ErrorKind::Invariant`] for a mesh that is not a solid once welded.
+    pub fn with_options(
+        positions: &[f32],
+        normals: Option<Vec<f32>>,
+        uvs: Option<Vec<f32>>,
+        indices: &[u32],
+        materials: Option<Vec<u32>>,
+        options: &shardkit::SolidOptions,
+    ) -> Result<JsSolid, BindError> {
+        let mesh = input::mesh(
+            positions,
+            normals.as_deref(),
+            uvs.as_deref(),
+            indices,
+            materials.as_deref(),
+        )?;
+        Ok(JsSolid {
+            solid: shardkit::Solid::with_options(mesh, options)?,
+        })
+    }
+
     /// Wraps a checked solid.
     pub fn from_solid(solid: shardkit::Solid) -> JsSolid {
         JsSolid { solid }
@@ -115,8 +150,8 @@ pub(crate) fn fracture_solid(
     Ok(PackedMeshes::new(Packed::from_fragments(&fragments)?))
 }
 
-/// Checks the buffers and breaks them by `options` in one call: `new Solid(…)` then
-/// `fracture(options)`.
+/// Welds and checks the buffers and breaks them by `options` in one call: `new Solid(…,
+/// { weld })` then `fracture(options)` with the other options.
 #[wasm_bindgen]
 pub fn fracture(
     positions: &[f32],
@@ -126,7 +161,9 @@ pub fn fracture(
     materials: Option<Vec<u32>>,
     options: &JsValue,
 ) -> Result<PackedMeshes, JsValue> {
-    JsSolid::new(positions, normals, uvs, indices, materials)?.fracture(options)
+    let (solid, rest) = options::split_solid_options(&value::from_js(options)?)?;
+    let solid = JsSolid::with_options(positions, normals, uvs, indices, materials, &solid)?;
+    Ok(fracture_solid(solid.solid(), &rest)?)
 }
 
 /// Throws `InvariantError` (the core's `check_closed` message) unless the mesh is closed
@@ -311,6 +348,38 @@ impl PackedMeshes {
     }
 }
 
+/// What welding changed when a solid was made (the welding counts of the core's
+/// `RepairReport`; welding leaves its other counts at 0).
+#[wasm_bindgen]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct WeldReport {
+    /// Points joined into another because their positions were within the tolerance.
+    #[wasm_bindgen(js_name = pointsWelded)]
+    pub points_welded: usize,
+    /// Triangles removed because two of their corners became one point.
+    #[wasm_bindgen(js_name = collapsedRemoved)]
+    pub collapsed_removed: usize,
+    /// Triangles removed because another used the same three points (or the same three
+    /// in reverse: both go).
+    #[wasm_bindgen(js_name = duplicatesRemoved)]
+    pub duplicates_removed: usize,
+    /// Zero-area triangles of three distinct collinear points, removed by splitting the
+    /// neighbour across their long edge.
+    #[wasm_bindgen(js_name = sliversSplit)]
+    pub slivers_split: usize,
+}
+
+impl From<&shardkit::RepairReport> for WeldReport {
+    fn from(r: &shardkit::RepairReport) -> WeldReport {
+        WeldReport {
+            points_welded: r.points_welded,
+            collapsed_removed: r.collapsed_removed,
+            duplicates_removed: r.duplicates_removed,
+            slivers_split: r.slivers_split,
+        }
+    }
+}
+
 /// What `inspect` found (the core's `MeshReport`).
 #[wasm_bindgen]
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -399,6 +468,75 @@ mod tests {
                 shardkit::check_closed(&m).unwrap_or_else(|e| panic!("{name} {i}: {e}"));
             }
         }
+    }
+
+    /// A tetrahedron whose faces use copies of two corners: one at `-0` where the corner
+    /// is at `+0` (one point already: exact welding folds the zeros), one a rounding step
+    /// (1 ulp) off, which only welding with a tolerance joins.
+    fn tetrahedron_with_seams() -> (Vec<f32>, Vec<u32>) {
+        let one_up = f32::from_bits(1.0f32.to_bits() + 1);
+        #[rustfmt::skip]
+        let positions = vec![
+            0., 0., 0.,  1., 0., 0.,  0., 1., 0.,  0., 0., 1.,
+            -0., -0., -0.,  0., 0., one_up,
+        ];
+        // Face (0, 3, 2) uses the copy 4 of 0; face (1, 2, 3) the copy 5 of 3.
+        let indices = vec![0, 2, 1, 0, 1, 3, 4, 3, 2, 1, 2, 5];
+        (positions, indices)
+    }
+
+    #[test]
+    fn solids_are_welded_by_default_and_say_what_changed() {
+        let (p, i) = tetrahedron_with_seams();
+        let solid = JsSolid::with_options(&p, None, None, &i, None, &Default::default()).unwrap();
+        assert_eq!(
+            solid.welding(),
+            WeldReport {
+                points_welded: 1,
+                ..WeldReport::default()
+            }
+        );
+        assert_eq!(
+            solid.vertex_count(),
+            6,
+            "vertices stay, for their attributes"
+        );
+        shardkit::check_closed(solid.solid().mesh()).unwrap();
+        let out = fracture_solid(
+            solid.solid(),
+            &Value::Map(vec![("fragmentCount".into(), Value::Number(4.0))]),
+        )
+        .unwrap();
+        assert_eq!(out.count(), 4);
+
+        // Without welding, or with equal positions only, the copy a step off is a hole.
+        for weld in [shardkit::Weld::Off, shardkit::Weld::Within(0.0)] {
+            let options = shardkit::SolidOptions { weld };
+            let e = JsSolid::with_options(&p, None, None, &i, None, &options)
+                .err()
+                .unwrap();
+            assert_eq!(e.kind, ErrorKind::Invariant, "{weld:?}: {e}");
+            assert!(
+                e.message.ends_with("is a boundary: the mesh is open"),
+                "{e}"
+            );
+        }
+        let mut exact = p.clone();
+        exact[17] = 1.0;
+        for weld in [shardkit::Weld::Off, shardkit::Weld::Within(0.0)] {
+            let options = shardkit::SolidOptions { weld };
+            let s = JsSolid::with_options(&exact, None, None, &i, None, &options).unwrap();
+            assert_eq!(s.welding(), WeldReport::default(), "{weld:?}");
+        }
+    }
+
+    #[test]
+    fn a_cut_piece_is_not_welded_again() {
+        let mesh = shardkit::builtin::builtin("sphere").unwrap();
+        let solid = JsSolid::from_solid(shardkit::Solid::new(mesh).unwrap());
+        let below = solid.cut_below(&[0.0, 0.1, 0.0], &[0.3, 1.0, 0.2]).unwrap();
+        assert_eq!(below.welding(), WeldReport::default());
+        assert!(below.triangle_count() > 0);
     }
 
     #[test]

@@ -2,7 +2,9 @@
 //! `web/shardkit` wraps them for three.js).
 //!
 //! They translate types and hold no algorithm: flat typed arrays into a
-//! [`shardkit::Mesh`], an options object into a [`shardkit::Method`], fragments into
+//! [`shardkit::Mesh`], a solid's options (`{ weld }`) into [`shardkit::SolidOptions`] (the
+//! core welds when it makes the [`shardkit::Solid`]; [`WeldReport`] says what changed), an
+//! options object into a [`shardkit::Method`], fragments into
 //! [`Packed`] buffers (one set for all fragments, with per-fragment offsets, each
 //! fragment's triangles ordered by material into draw groups). Bad input comes back as a
 //! JS `Error` whose `name` is [`ErrorKind::name`] and whose message is the Rust error's;
@@ -26,10 +28,10 @@ mod world_report;
 
 pub use bindings::{
     builtin, builtin_names, check_closed, fracture, inside_material, inspect, max_fragments,
-    JsSolid, MeshReport, PackedMeshes,
+    JsSolid, MeshReport, PackedMeshes, WeldReport,
 };
 pub use error::{BindError, ErrorKind};
-pub use options::{method, MAX_FRAGMENTS};
+pub use options::{method, solid_options, split_solid_options, weld, MAX_FRAGMENTS, SOLID_KEYS};
 pub use packed::Packed;
 pub use value::{from_js, Value, MAX_DEPTH};
 pub use world::{scene_names, wasm_memory, World};

@@ -1,4 +1,5 @@
-//! Fracture options, in three-pinata's vocabulary, into a [`shardkit::Method`].
+//! Fracture options, in three-pinata's vocabulary, into a [`shardkit::Method`]; a
+//! solid's options (`{ weld }`) into [`shardkit::SolidOptions`].
 //!
 //! The names follow three-pinata's `FractureOptions` where it has one (`fractureMethod`,
 //! `fragmentCount`, `seed`, `fracturePlanes`, `textureScale`, `textureOffset`,
@@ -10,7 +11,7 @@ use crate::error::BindError;
 use crate::value::Value;
 use shardkit::{
     mass_properties, CapOptions, CutPoint, GlassOptions, GlassPattern, Mesh, Method, Normals,
-    PatternOptions, PlanarOptions, Sites, VoronoiOptions,
+    PatternOptions, PlanarOptions, Sites, SolidOptions, VoronoiOptions, Weld,
 };
 
 /// The most fragments (or Voronoi sites) one call may ask for.
@@ -34,6 +35,11 @@ const TOP_KEYS: &[&str] = &[
     "textureOffset",
     "maxAttempts",
 ];
+
+/// The options of a solid, read when it is made (`new Solid(mesh, options)`,
+/// `prepare(geometry, options)`, and the one-call `fracture`, which takes them beside the
+/// fracture options).
+pub const SOLID_KEYS: &[&str] = &["weld"];
 
 /// three-pinata's `VoronoiOptions`. `useApproximation` and `approximationNeighborCount`
 /// are accepted and have no effect (shardkit's cells are exact); the projection keys
@@ -70,6 +76,13 @@ pub fn method(options: &Value, mesh: &Mesh) -> Result<Method, BindError> {
         return Err(BindError::options(format!(
             "options must be an object, not {}",
             options.type_name()
+        )));
+    }
+    if let Some(k) = options.keys().find(|k| SOLID_KEYS.contains(k)) {
+        return Err(BindError::options(format!(
+            "{k} is an option of the solid, which is welded once when it is made: pass it to \
+             prepare(geometry, {{ {k} }}) or new Solid(mesh, {{ {k} }}), or to the one-call \
+             fracture(geometry, options)"
         )));
     }
     check_keys(options, TOP_KEYS, "")?;
@@ -207,6 +220,69 @@ pub fn method(options: &Value, mesh: &Mesh) -> Result<Method, BindError> {
             "fractureMethod must be \"planar\" (or \"simple\"), \"voronoi\" or \"glass\", got \"{other}\""
         ))),
     }
+}
+
+/// A solid's options: `weld` (see [`weld`]); `Null` (`undefined`) gives the defaults.
+///
+/// # Errors
+/// [`crate::ErrorKind::Options`]: not an object, an unknown key, or a bad `weld`.
+pub fn solid_options(options: &Value) -> Result<SolidOptions, BindError> {
+    if !matches!(options, Value::Null | Value::Map(_)) {
+        return Err(BindError::options(format!(
+            "the solid's options must be an object, not {}",
+            options.type_name()
+        )));
+    }
+    check_keys(options, SOLID_KEYS, "")?;
+    Ok(SolidOptions {
+        weld: weld(options.get("weld"))?,
+    })
+}
+
+/// The `weld` option: absent or `true` welds with the core's default tolerance
+/// ([`Weld::Auto`]), `false` not at all ([`Weld::Off`]: the mesh must be a solid as it
+/// is), a number of 0 or more within that absolute distance per coordinate
+/// ([`Weld::Within`]; 0 joins only equal positions, `-0` and `+0` among them).
+///
+/// # Errors
+/// [`crate::ErrorKind::Options`]: another type, or a number that is negative, NaN,
+/// infinite or beyond `f32`'s range.
+pub fn weld(v: Option<&Value>) -> Result<Weld, BindError> {
+    match v {
+        None | Some(Value::Bool(true)) => Ok(Weld::Auto),
+        Some(Value::Bool(false)) => Ok(Weld::Off),
+        Some(Value::Number(x)) => {
+            let t = *x as f32;
+            if *x >= 0.0 && t.is_finite() {
+                Ok(Weld::Within(t))
+            } else {
+                Err(BindError::options(format!(
+                    "weld must be a finite tolerance of 0 or more (or true, or false), got {x}"
+                )))
+            }
+        }
+        Some(other) => Err(wrong_type(
+            "weld",
+            "true, false or a tolerance (a number of 0 or more)",
+            other,
+        )),
+    }
+}
+
+/// The options of the one-call `fracture`: the solid's ([`SOLID_KEYS`]) apart from the
+/// fracture's (everything else, for [`method`]).
+///
+/// # Errors
+/// As [`solid_options`].
+pub fn split_solid_options(options: &Value) -> Result<(SolidOptions, Value), BindError> {
+    let Value::Map(entries) = options else {
+        return Ok((SolidOptions::default(), options.clone()));
+    };
+    let (solid, rest): (Vec<_>, Vec<_>) = entries
+        .iter()
+        .cloned()
+        .partition(|(k, _)| SOLID_KEYS.contains(&k.as_str()));
+    Ok((solid_options(&Value::Map(solid))?, Value::Map(rest)))
 }
 
 /// The inside faces' UV mapping: `textureScale` (a number, or `{x, y}` with `x == y`) and
@@ -627,6 +703,69 @@ mod tests {
         assert!(err(&scale).contains("uniform"));
         let nested = map(&[("glassOptions", map(&[("ray", n(3.0))]))]);
         assert!(err(&nested).contains("\"glassOptions.ray\""));
+    }
+
+    #[test]
+    fn weld_is_true_false_or_a_tolerance() {
+        assert_eq!(weld(None).unwrap(), Weld::Auto);
+        assert_eq!(weld(Some(&Value::Bool(true))).unwrap(), Weld::Auto);
+        assert_eq!(weld(Some(&Value::Bool(false))).unwrap(), Weld::Off);
+        assert_eq!(weld(Some(&n(0.0))).unwrap(), Weld::Within(0.0));
+        assert_eq!(weld(Some(&n(1e-3))).unwrap(), Weld::Within(1e-3));
+        let options = solid_options(&map(&[("weld", n(0.5))])).unwrap();
+        assert_eq!(options.weld, Weld::Within(0.5));
+        assert_eq!(
+            solid_options(&Value::Null).unwrap(),
+            SolidOptions::default()
+        );
+        assert_eq!(
+            solid_options(&map(&[("weld", Value::Null)])).unwrap().weld,
+            Weld::Auto
+        );
+    }
+
+    #[test]
+    fn bad_weld_values_name_the_option() {
+        let bad = |v: Value| {
+            let e = solid_options(&map(&[("weld", v)])).unwrap_err();
+            assert_eq!(e.kind, ErrorKind::Options, "{e}");
+            e.message
+        };
+        assert_eq!(
+            bad(n(-1.0)),
+            "weld must be a finite tolerance of 0 or more (or true, or false), got -1"
+        );
+        assert!(bad(n(f64::NAN)).ends_with("got NaN"));
+        assert!(bad(n(f64::INFINITY)).ends_with("got inf"));
+        assert!(bad(n(1e300)).contains("finite tolerance"));
+        assert_eq!(
+            bad(s("auto")),
+            "weld must be true, false or a tolerance (a number of 0 or more), got a string"
+        );
+        assert!(bad(list(&[0.0])).ends_with("got an array"));
+        let e = solid_options(&map(&[("wield", n(0.0))])).unwrap_err();
+        assert!(
+            e.message.contains("unknown option \"wield\" (known: weld)"),
+            "{e}"
+        );
+        let e = solid_options(&n(1.0)).unwrap_err();
+        assert!(e.message.contains("must be an object"), "{e}");
+    }
+
+    #[test]
+    fn weld_belongs_to_the_solid_not_to_its_fracture() {
+        let e = err(&map(&[("weld", Value::Bool(false))]));
+        assert!(e.starts_with("weld is an option of the solid"), "{e}");
+        assert!(e.contains("prepare(geometry, { weld })"), "{e}");
+        let (solid, rest) =
+            split_solid_options(&map(&[("weld", n(0.25)), ("fractureMethod", s("planar"))]))
+                .unwrap();
+        assert_eq!(solid.weld, Weld::Within(0.25));
+        assert_eq!(rest, map(&[("fractureMethod", s("planar"))]));
+        assert!(matches!(method(&rest, &cube()), Ok(Method::Planar(_))));
+        let (solid, rest) = split_solid_options(&Value::Null).unwrap();
+        assert_eq!((solid, rest), (SolidOptions::default(), Value::Null));
+        assert!(split_solid_options(&map(&[("weld", n(-2.0))])).is_err());
     }
 
     #[test]

@@ -60,6 +60,8 @@ pub enum InvariantError {
         /// The signed volume.
         volume: f64,
     },
+    /// No triangle is left once welding has removed those of zero area.
+    NothingLeft,
     /// The pieces' volumes do not add up to the expected volume.
     VolumeMismatch {
         /// The expected volume.
@@ -98,6 +100,10 @@ impl fmt::Display for InvariantError {
             InvariantError::InsideOut { volume } => write!(
                 f,
                 "the mesh is inside out: its volume {volume} is not positive (its faces point inward)"
+            ),
+            InvariantError::NothingLeft => write!(
+                f,
+                "no triangle is left once welding removes those of zero area"
             ),
             InvariantError::VolumeMismatch { expected, found } => {
                 write!(

@@ -50,6 +50,9 @@ impl Solid {
             Some(tol) => weld::weld_within(mesh, tol, &mut welding),
             None => mesh,
         };
+        if mesh.triangle_count() == 0 {
+            return Err(InvariantError::NothingLeft);
+        }
         check_closed(&mesh)?;
         check_degenerate(&mesh)?;
         check_outward(&mesh)?;

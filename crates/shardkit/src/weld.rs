@@ -91,12 +91,10 @@ pub(crate) fn weld_within(mesh: Mesh, tol: f64, report: &mut RepairReport) -> Me
     }
 }
 
-/// Step 1: joins points within `tol` of each other; each joined vertex takes its
-/// group's first point's position.
+/// Step 1: joins points within `tol` of each other; every vertex takes its group's
+/// first point's position, so the vertices of one point have one position bit for bit
+/// (also where they differed only as `-0` and `+0`, which exact welding already joins).
 fn join_points(mut mesh: Mesh, tol: f64, report: &mut RepairReport) -> Mesh {
-    if tol <= 0.0 || !tol.is_finite() {
-        return mesh;
-    }
     let n = mesh.point_count as usize;
     let mut first = vec![u32::MAX; n];
     for (v, &p) in mesh.points.iter().enumerate() {
@@ -104,6 +102,40 @@ fn join_points(mut mesh: Mesh, tol: f64, report: &mut RepairReport) -> Mesh {
             first[p as usize] = v as u32;
         }
     }
+    let joined = if tol > 0.0 && tol.is_finite() {
+        join_within(&mesh, &first, tol)
+    } else {
+        None
+    };
+    let bits = |p: [f32; 3]| p.map(f32::to_bits);
+    match joined {
+        None => {
+            for v in 0..mesh.positions.len() {
+                let own = first[mesh.points[v] as usize] as usize;
+                if bits(mesh.positions[v]) != bits(mesh.positions[own]) {
+                    mesh.positions[v] = mesh.positions[own];
+                }
+            }
+        }
+        Some((group, root, count)) => {
+            for v in 0..mesh.positions.len() {
+                let p = mesh.points[v] as usize;
+                mesh.positions[v] = mesh.positions[first[root[p] as usize] as usize];
+                mesh.points[v] = group[p];
+            }
+            report.points_welded += n - count as usize;
+            mesh.point_count = count;
+        }
+    }
+    mesh
+}
+
+/// Points within `tol` of another (per coordinate), joined transitively: for each point
+/// its new number (groups numbered by their first point, in point order, as exact
+/// welding numbers points) and its group's first point, and the group count; `None` when
+/// no two points are that close.
+fn join_within(mesh: &Mesh, first: &[u32], tol: f64) -> Option<(Vec<u32>, Vec<u32>, u32)> {
+    let n = first.len();
     let pos: Vec<[f64; 3]> = first
         .iter()
         .map(|&v| mesh.positions[v as usize].map(|c| c as f64))
@@ -136,35 +168,27 @@ fn join_points(mut mesh: Mesh, tol: f64, report: &mut RepairReport) -> Mesh {
                 }
             }
         }
-        let own = q.map(key);
-        let head = heads.entry(own).or_insert(u32::MAX);
+        let head = heads.entry(q.map(key)).or_insert(u32::MAX);
         next[p] = *head;
         *head = p as u32;
     }
     if !joined {
-        return mesh;
+        return None;
     }
+    // Roots are each group's smallest point (union links under the smaller).
     uf.flatten();
-    // Groups numbered by their first point, in point order, as `weld_points` numbers.
+    let root: Vec<u32> = (0..n as u32).map(|p| uf.find(p)).collect();
     let mut group = vec![u32::MAX; n];
     let mut count = 0u32;
     for p in 0..n {
-        let root = uf.find(p as u32) as usize;
-        if group[root] == u32::MAX {
-            group[root] = count;
+        let r = root[p] as usize;
+        if group[r] == u32::MAX {
+            group[r] = count;
             count += 1;
         }
-        group[p] = group[root];
+        group[p] = group[r];
     }
-    for v in 0..mesh.positions.len() {
-        let p = mesh.points[v] as usize;
-        let root = uf.find(p as u32) as usize;
-        mesh.positions[v] = mesh.positions[first[root] as usize];
-        mesh.points[v] = group[p];
-    }
-    report.points_welded += n - count as usize;
-    mesh.point_count = count;
-    mesh
+    Some((group, root, count))
 }
 
 /// Keeps the triangles for which `keep` holds, and their vertices.

@@ -142,7 +142,10 @@ fn degenerate_triangles_are_found_and_repaired() {
     );
     assert_eq!(inspect(&m).degenerate_triangles, 2);
     let (fixed, rep) = repair(&m, &RepairOptions::default()).unwrap();
-    assert_eq!(rep.degenerate_removed, 2);
+    // Welding, repair's first step, drops the collapsed one; the collinear one, which
+    // closes no T-junction, is dropped as degenerate.
+    assert_eq!(rep.collapsed_removed, 1, "{rep:?}");
+    assert_eq!(rep.degenerate_removed, 1, "{rep:?}");
     check_degenerate(&fixed).unwrap();
     check_closed(&fixed).unwrap();
 }

@@ -12,7 +12,7 @@ mod common;
 use shardkit::{
     check_closed, check_degenerate, check_outward, fracture_planar, fracture_voronoi, plane_split,
     volume, CutError, CutOptions, CutPoint, FractureError, Fragment, Mesh, Normals, PlanarOptions,
-    Plane, Sites, Solid, VoronoiOptions,
+    Plane, Sites, Solid, SolidOptions, VoronoiOptions, Weld,
 };
 use std::path::Path;
 
@@ -20,6 +20,46 @@ fn load(name: &str) -> Mesh {
     common::load_obj(
         &Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("tests/regressions/{name}.obj")),
     )
+}
+
+/// The regression's mesh as a solid exactly as it was found: welding off, since these
+/// meshes were found before welding and most are a few ulps wide, where the default
+/// tolerance would join their corners (see
+/// `ulps_wide_meshes_get_a_typed_error_or_break_when_welded`).
+fn solid(name: &str) -> Solid {
+    Solid::with_options(load(name), &SolidOptions { weld: Weld::Off })
+        .unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+/// With the default welding, a mesh whose features are a few ulps of its coordinates
+/// wide is either joined into a typed error (it has no volume f32 can tell apart from
+/// rounding) or breaks into checked fragments: never a panic or an open piece.
+#[test]
+fn ulps_wide_meshes_get_a_typed_error_or_break_when_welded() {
+    let names = [
+        "issue_7_span_70_orders",
+        "issue_7_ulps_wide_cube",
+        "issue_7_ulps_wide_tetrahedron",
+        "issue_7_rounding_flattens_a_face",
+        "issue_7_voronoi_ulps_wide",
+    ];
+    let mut refused = 0;
+    for name in names {
+        match Solid::new(load(name)) {
+            Ok(solid) => {
+                if let Ok(frags) =
+                    fracture_planar(&solid, &planar(4, 0, CutPoint::Centre, Normals::Random, 8))
+                {
+                    check_fragments(&solid, &frags, name);
+                }
+            }
+            Err(e) => {
+                assert!(!e.to_string().is_empty());
+                refused += 1;
+            }
+        }
+    }
+    assert!(refused > 0, "every ulps-wide mesh survived welding");
 }
 
 /// Whether the pieces' volume agrees with the input's to what `f32` cut vertices allow
@@ -153,7 +193,7 @@ const XZ: Normals = Normals::Axes {
 /// `CutError::Unrepresentable`, and fracture draws other planes.
 #[test]
 fn issue_7_span_70_orders() {
-    let solid = Solid::new(load("issue_7_span_70_orders")).unwrap();
+    let solid = solid("issue_7_span_70_orders");
     let (ok, refused) = sweep(solid.mesh(), &[], "span");
     assert!(refused > 0, "{ok} cuts, none refused");
     if let Ok(frags) = fracture_planar(&solid, &planar(2, 0, CutPoint::Centre, Normals::Random, 8))
@@ -166,7 +206,7 @@ fn issue_7_span_70_orders() {
 /// vertices rounded onto each other and onto corners, and pieces came out open.
 #[test]
 fn issue_7_ulps_wide_cube() {
-    let solid = Solid::new(load("issue_7_ulps_wide_cube")).unwrap();
+    let solid = solid("issue_7_ulps_wide_cube");
     sweep(solid.mesh(), &[], "cube");
     let impact = CutPoint::Impact([
         2.7487794613557658e17,
@@ -185,7 +225,7 @@ fn issue_7_ulps_wide_cube() {
 /// now checked in full (closed, no zero-area face, outward) and refused otherwise.
 #[test]
 fn issue_7_ulps_wide_tetrahedron() {
-    let solid = Solid::new(load("issue_7_ulps_wide_tetrahedron")).unwrap();
+    let solid = solid("issue_7_ulps_wide_tetrahedron");
     sweep(solid.mesh(), &[], "tetrahedron");
     let impact = CutPoint::Impact([
         1.4411520010891113e23,
@@ -201,7 +241,7 @@ fn issue_7_ulps_wide_tetrahedron() {
 /// (earlier cap) triangle. A cut that rounding flattens a face of is now refused.
 #[test]
 fn issue_7_rounding_flattens_a_face() {
-    let solid = Solid::new(load("issue_7_rounding_flattens_a_face")).unwrap();
+    let solid = solid("issue_7_rounding_flattens_a_face");
     sweep(solid.mesh(), &[], "flattened");
     let impact = CutPoint::Impact([
         -3.2551760824782863e-15,
@@ -217,7 +257,7 @@ fn issue_7_rounding_flattens_a_face() {
 /// volume lost). It now says why (`CutError::Unrepresentable`).
 #[test]
 fn issue_7_voronoi_ulps_wide() {
-    let solid = Solid::new(load("issue_7_voronoi_ulps_wide")).unwrap();
+    let solid = solid("issue_7_voronoi_ulps_wide");
     let options = VoronoiOptions {
         sites: Sites::Uniform { count: 8 },
         seed: u64::MAX,
@@ -256,7 +296,7 @@ fn issue_7_self_touching_cap() {
 /// gave up on it. It now draws another plane, as for `Unrepresentable`.
 #[test]
 fn issue_7_degenerate_cap_retried() {
-    let solid = Solid::new(load("issue_7_degenerate_cap_retried")).unwrap();
+    let solid = solid("issue_7_degenerate_cap_retried");
     sweep(solid.mesh(), &[], "degenerate cap");
     let frags =
         fracture_planar(&solid, &planar(4, 0, CutPoint::Centre, Normals::Random, 8)).unwrap();
@@ -282,7 +322,7 @@ fn issue_7_on_plane_self_touching() {
 /// error.
 #[test]
 fn issue_7_self_intersecting_planar() {
-    let solid = Solid::new(load("issue_7_self_intersecting_planar")).unwrap();
+    let solid = solid("issue_7_self_intersecting_planar");
     let impact = CutPoint::Impact([-7593984.0, -4190208.0, -4886528.0]);
     match fracture_planar(&solid, &planar(10, 14829735431805717965, impact, XZ, 7)) {
         Ok(frags) => check_fragments(&solid, &frags, "folded box"),
@@ -295,7 +335,7 @@ fn issue_7_self_intersecting_planar() {
 /// broke into an open cell.
 #[test]
 fn issue_7_self_intersecting_voronoi() {
-    let solid = Solid::new(load("issue_7_self_intersecting_voronoi")).unwrap();
+    let solid = solid("issue_7_self_intersecting_voronoi");
     let options = VoronoiOptions {
         sites: Sites::Uniform { count: 8 },
         seed: 124,
@@ -315,7 +355,7 @@ fn issue_7_self_intersecting_voronoi() {
 /// `CutError::SelfIntersecting` (checked exactly on fragments of tiny volume only).
 #[test]
 fn issue_7_self_intersecting_planar_folded_box() {
-    let solid = Solid::new(load("issue_7_self_intersecting_planar_folded_box")).unwrap();
+    let solid = solid("issue_7_self_intersecting_planar_folded_box");
     let impact = CutPoint::NearImpact {
         point: [246840.0, 103936.0, -144896.0],
         radius: 52428.8,

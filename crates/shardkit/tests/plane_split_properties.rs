@@ -113,9 +113,9 @@ proptest! {
 }
 
 /// Every closed mesh of ../shared/meshes, cut by many random planes (fewer for the big
-/// ones), plus scaled copies. Three of the thesis bunnies pass through themselves at
-/// their hand-filled bottom triangle (see `shared_bunnies_self_intersect`): a cut through
-/// there may be refused with `SelfIntersecting`, but only there, and rarely.
+/// ones), plus scaled copies. A cut may be refused with `SelfIntersecting` only where
+/// the mesh passes through itself, and rarely (none of them does since the bunnies were
+/// remade; `self_intersecting_mesh_is_refused_where_it_crosses` covers that path).
 #[test]
 fn random_planes_on_shared_closed_meshes() {
     for &name in SHARED_CLOSED {
@@ -158,23 +158,66 @@ fn random_planes_on_shared_closed_meshes() {
     }
 }
 
-/// A fact about the shared data that the tests above rely on: the thesis bunnies
-/// (except Reduced) have a hand-filled last triangle that passes through the surface.
+/// Two unit cubes, the second moved by (0.5, 0.3, 0.2): one closed, outward mesh whose
+/// two shells pass through each other, so its inside is undefined where they overlap.
+fn interpenetrating_cubes() -> Mesh {
+    let cube = builtin::cube(1.0);
+    let moved = cube
+        .map_positions(|p| [p[0] + 0.5, p[1] + 0.3, p[2] + 0.2])
+        .unwrap();
+    let mut b = cube.to_buffers();
+    let more = moved.to_buffers();
+    let base = b.positions.len() as u32;
+    b.positions.extend(more.positions);
+    b.normals
+        .as_mut()
+        .zip(more.normals)
+        .map(|(n, m)| n.extend(m));
+    b.uvs.as_mut().zip(more.uvs).map(|(t, m)| t.extend(m));
+    b.indices.extend(more.indices.iter().map(|i| i + base));
+    b.materials
+        .as_mut()
+        .zip(more.materials)
+        .map(|(a, m)| a.extend(m));
+    Mesh::from_buffers(b).unwrap()
+}
+
+/// The `SelfIntersecting` path, on a mesh made here (the shared bunnies that once passed
+/// through themselves were remade without it): the checker finds the crossing
+/// triangles, a cut through the overlap is refused there with `SelfIntersecting`, a cut
+/// that misses it gives closed pieces, and the shared and built-in meshes that the tests
+/// above treat as clean have no crossing at all.
 #[test]
-fn shared_bunnies_self_intersect() {
-    for name in ["bunny-small.obj", "bunny-medium.obj"] {
-        let Some(mesh) = shared_mesh(name) else {
-            continue;
-        };
-        let pairs = self_intersections(&mesh, 100);
-        let last = mesh.triangle_count() as u32 - 1;
-        assert!(pairs.iter().any(|p| p[1] == last), "{name}: {pairs:?}");
+fn self_intersecting_mesh_is_refused_where_it_crosses() {
+    let mesh = interpenetrating_cubes();
+    check_closed(&mesh).unwrap();
+    let pairs = self_intersections(&mesh, 1000);
+    assert!(!pairs.is_empty());
+    assert!(
+        pairs.iter().all(|p| (p[0] < 12) != (p[1] < 12)),
+        "{pairs:?}"
+    );
+    // Through both shells, across their overlap.
+    let through = Plane::new([0.0, 0.0, 0.1], [0.0, 0.0, 1.0]).unwrap();
+    match shardkit::plane_split(&mesh, &through, &Default::default()) {
+        Err(shardkit::CutError::SelfIntersecting { near }) => {
+            // On the cut plane, within the two cubes' bounds.
+            assert!((near[2] - 0.1).abs() < 1e-6, "{near:?}");
+            assert!(
+                (-0.5..=1.0).contains(&near[0]) && (-0.5..=0.8).contains(&near[1]),
+                "{near:?}"
+            );
+        }
+        other => panic!("expected SelfIntersecting, got {other:?}"),
     }
-    for name in ["bunny-reduced.obj", "armadillo.obj", "torus.obj"] {
-        let Some(mesh) = shared_mesh(name) else {
+    // Through the first cube only, below the second.
+    let below = Plane::new([0.0, -0.4, 0.0], [0.0, 1.0, 0.0]).unwrap();
+    cut_and_check(&mesh, &below, "cubes below the overlap");
+    for name in SHARED_CLOSED {
+        let Some(m) = shared_mesh(name) else {
             continue;
         };
-        assert!(self_intersections(&mesh, 10).is_empty(), "{name}");
+        assert!(self_intersections(&m, 10).is_empty(), "{name}");
     }
     for name in builtin::BUILTIN_NAMES {
         assert!(

@@ -249,11 +249,22 @@ fn nested_shells_group_by_containment() {
 /// collinear; `repair` filled it with a fan from its centroid, adding zero-area triangles
 /// of its own, so the "repaired" mesh failed `check_degenerate` on a triangle the input
 /// never had. Such a hole now stays open (`holes_left`), and no fill is degenerate.
+/// (Since issue 18, repair's welding first removes such a sliver by splitting its
+/// neighbour, which closes the mesh; the hole path is the one without welding.)
 #[test]
 fn issue_7_repair_leaves_collinear_holes_open() {
     let sliver = corpus_mesh("zero_area_sliver.obj");
     assert!(shardkit::check_degenerate(&sliver).is_err());
-    let (repaired, report) = shardkit::repair(&sliver, &Default::default()).unwrap();
+    let (welded, report) = shardkit::repair(&sliver, &Default::default()).unwrap();
+    assert_eq!(report.slivers_split, 1, "{report:?}");
+    assert_eq!(report.holes_closed, 0, "{report:?}");
+    shardkit::check_degenerate(&welded).unwrap();
+    shardkit::check_closed(&welded).unwrap();
+    let strict = shardkit::RepairOptions {
+        weld: shardkit::Weld::Off,
+        ..Default::default()
+    };
+    let (repaired, report) = shardkit::repair(&sliver, &strict).unwrap();
     assert_eq!(report.degenerate_removed, 1);
     assert_eq!((report.holes_closed, report.holes_left), (0, 1));
     shardkit::check_degenerate(&repaired).unwrap();

@@ -1,9 +1,10 @@
 // The demo's shell: a renderer, a scene switcher (`?scene=NAME`), the options panel and
 // the HUD. Each scene is a module under ./scenes with { title, view, fields, build }, run
 // by ./physics.js.
-import { builtin, checkClosed, fracture as fractureHere, fractureInWorker } from 'shardkit';
+import { checkClosed, fracture as fractureHere, fractureInWorker } from 'shardkit';
 import { WebGLRenderer } from 'three';
 import { Hud } from './hud.js';
+import { meshGeometry } from './meshes.js';
 import { Panel } from './panel.js';
 import { runScene } from './physics.js';
 import * as damage from './scenes/damage.js';
@@ -34,13 +35,13 @@ const status = {
 window.__shardkit = status;
 
 /**
- * For the browser tests: breaks built-in `name` with `options` in the package's Web
+ * For the browser tests: breaks mesh `name` (of ./meshes.js) with `options` in the package's Web
  * Worker and on this thread; checks every fragment closed; returns both counts and the
  * worker's time. (The World fractures inside its step, on this thread; large meshes
  * broken outside a world go to the worker.)
  */
 status.fractureInWorker = async (name, options) => {
-  const geometry = builtin(name);
+  const geometry = meshGeometry(name);
   const t = performance.now();
   const inWorker = await fractureInWorker(geometry, options);
   const ms = performance.now() - t;

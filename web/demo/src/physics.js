@@ -75,6 +75,7 @@ export async function runScene(module, { renderer, canvas, panel, status, params
     clicks: 0,
     intact: 0,
     steps: 0,
+    builds: 0,
     frameLog: [],
     hudLines: [],
   });
@@ -93,6 +94,7 @@ export async function runScene(module, { renderer, canvas, panel, status, params
     status.hudLines = [
       ...(module.showsDecals ? [`decals     ${status.decals}`] : []),
       ...(status.damageModel !== null ? [`damage     model ${status.damageModel} of 2`] : []),
+      ...(module.hudLines?.() ?? []),
     ];
   }
 
@@ -139,6 +141,7 @@ export async function runScene(module, { renderer, canvas, panel, status, params
     status.damageModel = module.damage ? 0 : null;
     scene.add(world.root);
     countKinds();
+    status.builds++;
   }
   panel.button('reset', () => reset());
   panel.onChange((label) => {

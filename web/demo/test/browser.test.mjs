@@ -165,6 +165,48 @@ test('fracture: a shot breaks the bunny, then a click at the cursor breaks a fra
   await finish(page, errors, 'fracture');
 });
 
+test('fracture: the panel picks three.js meshes, welded; a shot breaks the Sphere, a click at the cursor the Capsule', async () => {
+  const { page, errors } = await open('?scene=fracture&pieces=20&seed=3');
+  const names = await page.$$eval('#opt-mesh option', (os) => os.map((o) => o.value));
+  for (const m of ['three:sphere', 'three:torus', 'three:cylinder', 'three:cone', 'three:capsule', 'three:torus-knot']) {
+    assert.ok(names.includes(m), `the panel offers ${m}: ${names.join(', ')}`);
+  }
+  assert.ok(names.includes('bunny') && names.includes('cube'), 'beside the built-ins');
+
+  /** Picks `mesh` in the panel; waits until the scene was rebuilt with it, intact. */
+  async function pick(mesh) {
+    const { builds } = await status(page);
+    await page.selectOption('#opt-mesh', mesh);
+    await until(page, (s, n) => s.builds > n && s.intact === 1, builds);
+    const start = await status(page);
+    assert.equal(start.fragments, 0, `${mesh}: no fragments yet`);
+    // three.js's sphere has its seam, the capsule its pole rings: welding changed them.
+    assert.ok(start.hudLines.some((l) => /^welded\s+[1-9]\d* points/.test(l)), `${mesh}: ${start.hudLines.join(' | ')}`);
+    await assertNotBlank(page);
+    return start;
+  }
+
+  const sphere = await pick('three:sphere');
+  const { after } = await shootAndBreak(page);
+  assert.equal(after.intact, 0, 'the sphere is gone');
+  assert.ok(after.fragments >= 20, `${after.fragments} fragments of the sphere`);
+  assert.ok(after.triangles > sphere.triangles, 'cut faces add triangles');
+  await page.waitForFunction(() => /welded\s+\d+ points/.test(document.getElementById('hud').textContent), null, { timeout: 10_000 });
+  await page.screenshot({ path: join(shots, 'fracture-three-sphere.png') });
+
+  const capsule = await pick('three:capsule');
+  await page.selectOption('#opt-click', 'break at cursor');
+  const point = await clickOn(page);
+  await until(page, (s, n) => s.fractures > n, capsule.fractures);
+  const broke = await status(page);
+  assert.equal(point.kind, 'destructible');
+  assert.equal(broke.projectiles, capsule.projectiles, 'no ball: a break at the cursor');
+  assert.equal(broke.intact, 0, 'the capsule is gone');
+  assert.ok(broke.fragments > capsule.fragments && broke.fragments >= 20, `${broke.fragments} fragments of the capsule`);
+  assert.ok(broke.fragmentsMade > capsule.fragmentsMade);
+  await finish(page, errors, 'fracture-three-capsule');
+});
+
 test('decals: a shot leaves a decal on the wall; a click at the cursor breaks it', async () => {
   const { page, errors } = await open('?scene=decals&seed=1');
   const start = await status(page);

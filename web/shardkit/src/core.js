@@ -5,7 +5,7 @@ import '#load-wasm';
 import * as wasm from '../wasm/shardkit_wasm.js';
 import { INSIDE_MATERIAL, ShardkitError, toShardkitError } from './errors.js';
 import { floats, integers, meshArrays, unpack } from './arrays.js';
-import { rawOptions } from './options.js';
+import { plainOptions, rawOptions, splitOptions } from './options.js';
 
 export { INSIDE_MATERIAL, ERROR_NAMES, ShardkitError } from './errors.js';
 export { rawOptions } from './options.js';
@@ -37,20 +37,40 @@ export function transferables(packed) {
   return out;
 }
 
+/** A plain copy of what welding changed (a wasm WeldReport, freed). */
+function weldReport(r) {
+  try {
+    return Object.freeze({
+      pointsWelded: r.pointsWelded,
+      collapsedRemoved: r.collapsedRemoved,
+      duplicatesRemoved: r.duplicatesRemoved,
+      sliversSplit: r.sliversSplit,
+    });
+  } finally {
+    r.free();
+  }
+}
+
 /**
- * A mesh checked once to be a solid (closed, consistently oriented, no degenerate
- * triangle), then broken as often as needed. Call `dispose()` to free its wasm memory.
+ * A mesh welded and checked once to be a solid (closed, consistently oriented, no
+ * degenerate triangle), then broken as often as needed. `options.weld`: `true` (the
+ * default) joins positions equal to within rounding at the mesh's scale (so UV seams that
+ * differ by rounding, -0 and +0, and the collapsed triangles they leave are fine), `false`
+ * takes the mesh as it is, a number of 0 or more joins positions within that distance.
+ * `welding` says what it changed. Call `dispose()` to free its wasm memory.
  */
 export class Solid {
   #inner;
+  #welding;
 
-  constructor(mesh) {
+  constructor(mesh, options) {
     if (mesh instanceof wasm.Solid) {
       this.#inner = mesh;
       return;
     }
     const a = meshArrays(mesh);
-    this.#inner = call(() => new wasm.Solid(a.positions, a.normals, a.uvs, a.indices, a.materials));
+    const o = plainOptions(options, "the solid's options");
+    this.#inner = call(() => new wasm.Solid(a.positions, a.normals, a.uvs, a.indices, a.materials, o));
   }
 
   #solid() {
@@ -64,6 +84,12 @@ export class Solid {
 
   get triangleCount() {
     return this.#solid().triangleCount;
+  }
+
+  /** What welding changed: { pointsWelded, collapsedRemoved, duplicatesRemoved, sliversSplit }. */
+  get welding() {
+    this.#welding ??= weldReport(this.#solid().welding);
+    return this.#welding;
   }
 
   /** Breaks the solid: fragments packed in shared buffers (see PackedMeshes). */
@@ -93,11 +119,12 @@ export class Solid {
   }
 }
 
-/** Checks and breaks a mesh in one call. */
+/** Welds, checks and breaks a mesh in one call (`options.weld` as `new Solid`'s). */
 export function fractureArrays(mesh, options) {
-  const solid = new Solid(mesh);
+  const [solidOptions, fractureOptions] = splitOptions(options);
+  const solid = new Solid(mesh, solidOptions);
   try {
-    return solid.fracture(options);
+    return solid.fracture(fractureOptions);
   } finally {
     solid.dispose();
   }
@@ -105,7 +132,8 @@ export function fractureArrays(mesh, options) {
 
 /**
  * Throws an InvariantError (the core's `check_closed` message) unless the mesh is closed
- * and consistently oriented, judged on distinct positions (so UV seams are not holes).
+ * and consistently oriented, judged on distinct positions (so UV seams are not holes), as
+ * it is: without the welding a Solid does.
  */
 export function checkClosedArrays(mesh) {
   const positions = floats(mesh?.positions, 'positions', true);

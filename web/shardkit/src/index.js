@@ -10,6 +10,7 @@ import {
   inspectArrays,
 } from './core.js';
 import { geometryToArrays, insideIndexOf, packedToGeometries } from './geometry.js';
+import { splitOptions } from './options.js';
 
 export { INSIDE_MATERIAL, ERROR_NAMES, ShardkitError } from './errors.js';
 export {
@@ -34,16 +35,22 @@ function arraysOf(mesh) {
 }
 
 /**
- * A geometry checked once to be a solid, to be broken as often as needed (the check is a
- * pass over every edge: do it at load, not in the frame that breaks it).
+ * A geometry welded and checked once to be a solid, to be broken as often as needed (the
+ * check is a pass over every edge: do it at load, not in the frame that breaks it).
+ * `options.weld` as `Solid`'s: `true` (default), `false` or a tolerance.
  */
 export class PreparedGeometry {
   #solid;
   #geometry;
 
-  constructor(geometry) {
-    this.#solid = new Solid(geometryToArrays(geometry));
+  constructor(geometry, options) {
+    this.#solid = new Solid(geometryToArrays(geometry), options);
     this.#geometry = geometry;
+  }
+
+  /** What welding changed: { pointsWelded, collapsedRemoved, duplicatesRemoved, sliversSplit }. */
+  get welding() {
+    return this.#solid.welding;
   }
 
   get vertexCount() {
@@ -65,9 +72,9 @@ export class PreparedGeometry {
   }
 }
 
-/** Checks a geometry once, to break it again and again. */
-export function prepare(geometry) {
-  return new PreparedGeometry(geometry);
+/** Welds and checks a geometry once (`options.weld`), to break it again and again. */
+export function prepare(geometry, options) {
+  return new PreparedGeometry(geometry, options);
 }
 
 /**
@@ -75,18 +82,19 @@ export function prepare(geometry) {
  * faces in the input's material groups (index 0 for a geometry without groups) and the
  * inside faces in the group `options.insideMaterialIndex` (default: one more than the
  * largest input material, so 1), and `userData.shardkit` = { id, parent, depth, volume,
- * centroid, inertia }.
+ * centroid, inertia }. `options.weld` is `prepare`'s.
  */
 export function fracture(geometry, options) {
-  const prepared = prepare(geometry);
+  const [solidOptions, fractureOptions] = splitOptions(options);
+  const prepared = prepare(geometry, solidOptions);
   try {
-    return prepared.fracture(options);
+    return prepared.fracture(fractureOptions);
   } finally {
     prepared.dispose();
   }
 }
 
-/** Throws an InvariantError unless the geometry (or MeshArrays) is closed and oriented. */
+/** Throws an InvariantError unless the geometry (or MeshArrays) is closed and oriented as it is (unwelded). */
 export function checkClosed(mesh) {
   checkClosedArrays(arraysOf(mesh));
 }
@@ -107,11 +115,11 @@ export function builtin(name) {
  * The part of a closed geometry below the plane through `point` with `normal` (the side
  * the normal points away from), closed by a cap in the group `insideMaterialIndex`
  * (default: one more than the input's largest material): the core's plane cut, for
- * damaged models made ahead of time.
+ * damaged models made ahead of time. `weld` is `prepare`'s.
  */
-export function cutBelow(geometry, point, normal, { insideMaterialIndex } = {}) {
+export function cutBelow(geometry, point, normal, { insideMaterialIndex, weld } = {}) {
   const inside = insideIndexOf({ insideMaterialIndex }, geometry);
-  const solid = new Solid(geometryToArrays(geometry));
+  const solid = new Solid(geometryToArrays(geometry), weld === undefined ? undefined : { weld });
   try {
     const vec = (v) => (v?.isVector3 ? [v.x, v.y, v.z] : v);
     const below = solid.cutBelow(vec(point), vec(normal));

@@ -23,6 +23,19 @@ export function rawOptions(options) {
 }
 
 /**
+ * The options of a one-call fracture split into the solid's (`{ weld }`, read when the
+ * solid is made) and the fracture's (the rest); the solid's are undefined where `weld` is
+ * absent. Anything but a plain object goes to the fracture's unchanged (to be refused).
+ */
+export function splitOptions(options) {
+  if (options === null || typeof options !== 'object' || Array.isArray(options) || !('weld' in options)) {
+    return [undefined, options];
+  }
+  const { weld, ...rest } = options;
+  return [{ weld }, rest];
+}
+
+/**
  * A plain-data copy of an options object (world, material, decal style) for the wasm;
  * undefined for none. `what` names it in errors.
  */

@@ -3,7 +3,7 @@
 // fragments come back as transferred buffers.
 import { spawnWorker } from '#spawn-worker';
 import { toShardkitError } from './errors.js';
-import { rawOptions } from './options.js';
+import { plainOptions, rawOptions } from './options.js';
 import { geometryToArrays, insideIndexOf, packedToGeometries } from './geometry.js';
 
 /** A geometry prepared (checked once) in the worker; `fracture` as often as needed. */
@@ -18,6 +18,8 @@ export class WorkerSolid {
     this.#geometry = geometry;
     this.vertexCount = counts.vertexCount;
     this.triangleCount = counts.triangleCount;
+    /** What welding changed in the worker (as `Solid`'s `welding`). */
+    this.welding = Object.freeze(counts.welding);
   }
 
   /** Fragment geometries, as `fracture` gives them; `lastMs` is the worker's fracture time. */
@@ -76,14 +78,15 @@ export class ShardkitWorker {
     });
   }
 
-  /** Sends a geometry (as a copy) and checks it there once. */
-  async prepare(geometry) {
+  /** Sends a geometry (as a copy) and welds and checks it there once (`options.weld`). */
+  async prepare(geometry, options) {
     const mesh = geometryToArrays(geometry, { copy: true });
-    const r = await this.request({ op: 'prepare', mesh }, buffersOf(mesh));
+    const solidOptions = plainOptions(options, "the solid's options");
+    const r = await this.request({ op: 'prepare', mesh, options: solidOptions }, buffersOf(mesh));
     return new WorkerSolid(this, r.handle, geometry, r);
   }
 
-  /** Checks and breaks a geometry in the worker: fragment geometries, as `fracture`. */
+  /** Welds, checks and breaks a geometry in the worker: fragment geometries, as `fracture`. */
   async fracture(geometry, options) {
     const inside = insideIndexOf(options, geometry);
     const mesh = geometryToArrays(geometry, { copy: true });

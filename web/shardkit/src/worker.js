@@ -17,10 +17,10 @@ onMessage((msg) => {
   const { id, op } = msg;
   try {
     if (op === 'prepare') {
-      const solid = new Solid(msg.mesh);
+      const solid = new Solid(msg.mesh, msg.options);
       const handle = nextHandle++;
       solids.set(handle, solid);
-      reply({ id, ok: true, handle, vertexCount: solid.vertexCount, triangleCount: solid.triangleCount });
+      reply({ id, ok: true, handle, vertexCount: solid.vertexCount, triangleCount: solid.triangleCount, welding: solid.welding });
     } else if (op === 'fracture') {
       const options = rawOptions(msg.options);
       const start = performance.now();

@@ -67,11 +67,15 @@ function idOf(id) {
   return number(id, 'the object id');
 }
 
-/** A wasm Solid from a BufferGeometry or MeshArrays (checked: throws MeshError or InvariantError). */
-function wasmSolid(mesh, name) {
+/**
+ * A wasm Solid from a BufferGeometry or MeshArrays, welded as `weld` says (undefined: the
+ * default) and checked: throws MeshError, OptionsError or InvariantError.
+ */
+function wasmSolid(mesh, name, weld) {
   if (mesh === null || typeof mesh !== 'object') throw new ShardkitError('MeshError', `${name} must be a BufferGeometry or MeshArrays`);
   const a = meshArrays(mesh.isBufferGeometry ? geometryToArrays(mesh) : mesh);
-  return call(() => new wasm.Solid(a.positions, a.normals, a.uvs, a.indices, a.materials));
+  const options = weld === undefined ? undefined : plainOptions({ weld }, 'the placement');
+  return call(() => new wasm.Solid(a.positions, a.normals, a.uvs, a.indices, a.materials, options));
 }
 
 function plainReport(r) {
@@ -269,12 +273,14 @@ export class World {
    * Adds a destructible object: `geometry` (a closed BufferGeometry or MeshArrays, in its
    * own frame) at `position`, `rotation` (quaternion or Euler), `motion` ('dynamic' or
    * 'fixed' until it breaks), with `material` (MaterialOptions) and, optionally, its own
-   * `materials` ({ outside, inside }) that its fragments inherit. Returns its id.
+   * `materials` ({ outside, inside }) that its fragments inherit. It is welded first as
+   * `weld` says (`prepare`'s option: true by default, false, or a tolerance). Returns its
+   * id.
    */
   add(geometry, options = {}) {
     const [p, q, motion] = this.#placement(options, 'add');
     const material = plainOptions(options.material, 'material');
-    const solid = wasmSolid(geometry, 'the geometry');
+    const solid = wasmSolid(geometry, 'the geometry', options.weld);
     try {
       return this.#added(call(() => this.#inner().addDestructible(solid, p, q, motion, material)), options.materials);
     } finally {
@@ -295,7 +301,7 @@ export class World {
     const material = plainOptions(options.material, 'material');
     const solids = [];
     try {
-      for (const [i, m] of models.entries()) solids.push(wasmSolid(m, `models[${i}]`));
+      for (const [i, m] of models.entries()) solids.push(wasmSolid(m, `models[${i}]`, options.weld));
     } catch (e) {
       for (const s of solids) s.free();
       throw e;
@@ -312,10 +318,10 @@ export class World {
     if (!Array.isArray(fragments) || fragments.length === 0) throw optionsError('fragments must be a non-empty array of geometries');
     const [p, q, motion] = this.#placement(options, 'addPrefractured');
     const material = plainOptions(options.material, 'material');
-    const solid = wasmSolid(whole, 'the whole geometry');
+    const solid = wasmSolid(whole, 'the whole geometry', options.weld);
     const parts = [];
     try {
-      for (const [i, f] of fragments.entries()) parts.push(wasmSolid(f, `fragments[${i}]`));
+      for (const [i, f] of fragments.entries()) parts.push(wasmSolid(f, `fragments[${i}]`, options.weld));
       return this.#added(call(() => this.#inner().addPrefractured(solid, parts, p, q, motion, material)), options.materials);
     } catch (e) {
       if (parts.length < fragments.length) for (const s of parts) s.free();

@@ -53,7 +53,8 @@ const BAD_MESHES = [
   ['no indices', { positions: good.positions }, 'MeshError', 'indices is missing'],
   ['open (a face missing)', { ...good, indices: good.indices.subarray(0, 9) }, 'InvariantError', /^edge \d+-\d+ is a boundary: the mesh is open$/],
   ['inconsistent orientation', { ...good, indices: Uint32Array.from([0, 1, 2, 0, 1, 3, 0, 3, 2, 1, 2, 3]) }, 'InvariantError', /is used twice in the same direction: orientation is inconsistent$/],
-  ['non-manifold', { positions: good.positions, indices: Uint32Array.from([...good.indices, 0, 1, 2, 0, 2, 1]) }, 'InvariantError', /shared by 4 triangles \(non-manifold\)$/],
+  // Two tetrahedra on one edge (a fin of two opposite triangles would be welded away).
+  ['non-manifold', { positions: Float32Array.from([...good.positions, 0, -1, 0, 0, 0, -1]), indices: Uint32Array.from([...good.indices, 0, 4, 1, 0, 1, 5, 0, 5, 4, 1, 4, 5]) }, 'InvariantError', /^edge 0-1 is shared by 4 triangles \(non-manifold\)$/],
 ];
 
 for (const [what, mesh, name, message] of BAD_MESHES) {
@@ -83,6 +84,9 @@ const BAD_OPTIONS = [
   ['a BigInt', { seed: 1n }, /not a BigInt$/],
   ['too deep', { voronoiOptions: { seedPoints: [[[[[[1]]]]]] } }, /^options nest deeper than 6 levels$/],
   ['bad glass growth', { fractureMethod: 'glass', glassOptions: { growth: 0 } }, /growth must lie in \(0, 8\]/, 'FractureError'],
+  ['negative weld tolerance', { weld: -1 }, 'weld must be a finite tolerance of 0 or more (or true, or false), got -1'],
+  ['NaN weld tolerance', { weld: NaN }, 'weld must be a finite tolerance of 0 or more (or true, or false), got NaN'],
+  ['a string weld', { weld: 'auto' }, 'weld must be true, false or a tolerance (a number of 0 or more), got a string'],
 ];
 
 for (const [what, options, message, name = 'OptionsError'] of BAD_OPTIONS) {

@@ -19,6 +19,8 @@ import {
   type FractureOptions,
   type MeshReport,
   type PackedMeshes,
+  type SolidOptions,
+  type WeldReport,
 } from 'shardkit';
 import { fractureArrays as coreFracture, INSIDE_MATERIAL } from 'shardkit/core';
 
@@ -41,7 +43,20 @@ const prepared = prepare(builtin('bunny'));
 prepared.fracture({ fractureMethod: 'planar', fracturePlanes: { x: true, y: false, z: true } });
 prepared.dispose();
 
-const solid = new Solid({ positions: new Float32Array(9), indices: [0, 1, 2] });
+// Welding: true (default), false or a tolerance, when a solid is made; what it changed.
+const welded = prepare(builtin('sphere'), { weld: 1e-6 });
+const weldReport: WeldReport = welded.welding;
+const changed: number = weldReport.pointsWelded + weldReport.collapsedRemoved + weldReport.duplicatesRemoved + weldReport.sliversSplit;
+const asIs: SolidOptions = { weld: false };
+fracture(builtin('sphere'), { fragmentCount: 4, weld: true });
+prepare(builtin('sphere'), asIs);
+// @ts-expect-error: weld is true, false or a number
+prepare(builtin('sphere'), { weld: 'auto' });
+// @ts-expect-error: the prepared geometry is welded already
+welded.fracture({ weld: false });
+
+const solid = new Solid({ positions: new Float32Array(9), indices: [0, 1, 2] }, { weld: 0 });
+const points: number = solid.welding.pointsWelded;
 const packed: PackedMeshes = solid.fracture({ fractureMethod: 'glass', glassOptions: { rays: 8 } });
 const ids: BigUint64Array = packed.ids;
 const inside: boolean = packed.groups[2] === INSIDE_MATERIAL;
@@ -50,8 +65,10 @@ fractureArrays({ positions: packed.positions, indices: packed.indices });
 
 async function inWorker(): Promise<number> {
   const worker = new ShardkitWorker();
-  const s = await worker.prepare(builtin('torus'));
+  const s = await worker.prepare(builtin('torus'), { weld: true });
   const fs = await s.fracture({ fractureMethod: 'planar' });
+  const w: WeldReport = s.welding;
+  void w;
   worker.terminate();
   return fs.length + (s.lastMs ?? 0);
 }
@@ -71,6 +88,7 @@ async function physics(): Promise<string> {
   const id: number = world.add(builtin('bunny'), {
     position: new Vector3(0, 1, 0),
     motion: 'fixed',
+    weld: 1e-5,
     material: { method: 'planar', pieces: 20, axes: { x: true, y: false, z: true }, strength: 500, maxDepth: 1, decals: { size: 0.2 } },
   });
   const chipped = cutBelow(new BoxGeometry(), [0.3, 0.3, 0.3], new Vector3(1, 1, 1));
@@ -97,4 +115,4 @@ fracture(builtin('cube'), { fractureMethod: 'shatter' });
 // @ts-expect-error: unknown option
 fracture(builtin('cube'), { fragmentcount: 3 });
 
-void [volume, report, ids, inside, inWorker, physics];
+void [volume, report, ids, inside, inWorker, physics, changed, points];
