@@ -99,7 +99,7 @@ pub fn repair(mesh: &Mesh, options: &RepairOptions) -> Result<(Mesh, RepairRepor
     let welded;
     let mesh = match weld::tolerance(mesh, options.weld) {
         Some(tol) => {
-            welded = weld::weld_within(mesh.clone(), tol, &mut report);
+            welded = weld::weld_within(mesh.clone(), tol, &mut report).0;
             &welded
         }
         None => mesh,

@@ -38,6 +38,24 @@ fn triangles_cross(u: &[[f64; 3]; 3], v: &[[f64; 3]; 3]) -> bool {
         || (0..3).any(|k| segment_crosses_triangle(v[k], v[(k + 1) % 3], u))
 }
 
+/// The side of cubic cells of which about `n` cover a box of extents `ext`: the box's
+/// volume over `n`, or, for a box flatter (or thinner) than one cell, its area (or
+/// length) over `n`, so that a flat mesh is not spread over a million empty cells.
+pub(crate) fn cell_size(ext: [f64; 3], n: usize) -> f64 {
+    let mut e = ext;
+    e.sort_by(f64::total_cmp);
+    let n = n as f64;
+    let cube = math::cbrt(e[0] * e[1] * e[2] / n);
+    if cube <= e[0] && cube > 0.0 {
+        return cube;
+    }
+    let square = (e[1] * e[2] / n).sqrt();
+    if square <= e[1] && square > 0.0 {
+        return square;
+    }
+    (e[2] / n).max(f64::MIN_POSITIVE)
+}
+
 /// Pairs of triangles (indices, lower first) that intersect although they share no
 /// point; at most `limit` pairs, in increasing order.
 pub fn self_intersections(mesh: &Mesh, limit: usize) -> Vec<[u32; 2]> {
@@ -47,8 +65,7 @@ pub fn self_intersections(mesh: &Mesh, limit: usize) -> Vec<[u32; 2]> {
     }
     let (lo, hi) = mesh.bounds();
     let ext = [0, 1, 2].map(|k| (hi[k] - lo[k]) as f64);
-    let vol = ext.iter().map(|e| e.max(1e-30)).product::<f64>();
-    let cell = math::cbrt(vol / n as f64).max(ext.iter().fold(0.0f64, |m, &e| m.max(e)) / 1024.0);
+    let cell = cell_size(ext, n).max(ext.iter().fold(0.0f64, |m, &e| m.max(e)) / 1024.0);
     let dims = ext.map(|e| ((e / cell).floor() as usize + 1).min(1024));
     let key = |i: usize, j: usize, k: usize| ((i * dims[1] + j) * dims[2] + k) as u64;
     let cell_of = |x: f32, k: usize| -> usize {
@@ -108,4 +125,22 @@ pub fn self_intersections(mesh: &Mesh, limit: usize) -> Vec<[u32; 2]> {
     pairs.sort_unstable();
     pairs.truncate(limit);
     pairs
+}
+
+#[cfg(test)]
+mod tests {
+    use super::cell_size;
+
+    #[test]
+    fn cells_follow_the_dimensions_the_box_has() {
+        let c = cell_size([2.0, 2.0, 2.0], 8);
+        assert!((c - 1.0).abs() < 1e-12);
+        // Flat: 8 cells over the 2 × 2 square, not over a zero-thickness slab.
+        let c = cell_size([2.0, 0.0, 2.0], 8);
+        assert!((c - 0.5f64.sqrt()).abs() < 1e-12, "{c}");
+        // A segment: 8 cells along it.
+        let c = cell_size([0.0, 4.0, 0.0], 8);
+        assert!((c - 0.5).abs() < 1e-12, "{c}");
+        assert!(cell_size([0.0; 3], 8) > 0.0);
+    }
 }

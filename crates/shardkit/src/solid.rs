@@ -47,14 +47,20 @@ impl Solid {
     pub fn with_options(mesh: Mesh, options: &SolidOptions) -> Result<Solid, InvariantError> {
         let mut welding = RepairReport::default();
         let mesh = match weld::tolerance(&mesh, options.weld) {
-            Some(tol) => weld::weld_within(mesh, tol, &mut welding),
-            None => mesh,
+            Some(tol) => {
+                let (mesh, checked) = weld::weld_within(mesh, tol, &mut welding);
+                if mesh.triangle_count() == 0 {
+                    return Err(InvariantError::NothingLeft);
+                }
+                checked?;
+                mesh
+            }
+            None => {
+                check_closed(&mesh)?;
+                check_degenerate(&mesh)?;
+                mesh
+            }
         };
-        if mesh.triangle_count() == 0 {
-            return Err(InvariantError::NothingLeft);
-        }
-        check_closed(&mesh)?;
-        check_degenerate(&mesh)?;
         check_outward(&mesh)?;
         Ok(Solid { mesh, welding })
     }

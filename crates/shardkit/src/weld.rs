@@ -9,8 +9,8 @@
 //! such a mesh open. Here:
 //!
 //! 1. **Weld.** Points within the tolerance (per coordinate) of each other are joined,
-//!    transitively (union-find over a uniform grid of cells 16 tolerances wide, so each
-//!    point looks at one to eight cells). Every vertex of a joined group takes the
+//!    transitively (union-find over a uniform grid of about one point a cell, so each
+//!    point looks at its own cell, and at a neighbour only within the tolerance of it). Every vertex of a joined group takes the
 //!    position of the group's first point, bit for bit; normals and UVs stay per vertex,
 //!    so seams stay split for rendering. From here on positions are exact input again.
 //! 2. **Collapsed triangles** (two corners on one point) are dropped; an edge collapse
@@ -26,10 +26,12 @@
 //! `f32` of the same value at the mesh's largest magnitude, so it joins what rounding
 //! split and nothing a `f32` mesh can tell apart on purpose.
 
+use crate::invariants::{check_closed, check_degenerate, InvariantError};
 use crate::islands::UnionFind;
 use crate::mesh::{FastMap, Mesh, MeshParts};
 use crate::predicates;
 use crate::repair::RepairReport;
+use crate::self_intersections::cell_size;
 
 /// How [`Solid::with_options`](crate::Solid::with_options) welds its input.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -51,7 +53,7 @@ pub enum Weld {
 pub fn weld(mesh: &Mesh, weld: Weld) -> (Mesh, RepairReport) {
     let mut report = RepairReport::default();
     let out = match tolerance(mesh, weld) {
-        Some(tol) => weld_within(mesh.clone(), tol, &mut report),
+        Some(tol) => weld_within(mesh.clone(), tol, &mut report).0,
         None => mesh.clone(),
     };
     (out, report)
@@ -74,21 +76,30 @@ pub(crate) fn tolerance(mesh: &Mesh, weld: Weld) -> Option<f64> {
 }
 
 /// Welds `mesh` within `tol` and removes collapsed, duplicate and sliver triangles, as
-/// the module docs say; adds what it did to `report`. Returns the mesh unchanged (moved,
-/// not copied) when there was nothing to do.
-pub(crate) fn weld_within(mesh: Mesh, tol: f64, report: &mut RepairReport) -> Mesh {
+/// the module docs say; adds what it did to `report`. Returns the mesh (unchanged, moved
+/// rather than copied, when there was nothing to do) and the result of
+/// [`check_closed`] and [`check_degenerate`] on it: the duplicate and sliver steps run
+/// only where those checks fail, so a clean mesh costs one pass of each, as it would
+/// without welding.
+pub(crate) fn weld_within(
+    mesh: Mesh,
+    tol: f64,
+    report: &mut RepairReport,
+) -> (Mesh, Result<(), InvariantError>) {
     let mesh = join_points(mesh, tol, report);
-    let mesh = drop_collapsed(mesh, report);
-    let mesh = if crate::check_closed(&mesh).is_err() {
-        drop_duplicates(mesh, report)
-    } else {
-        mesh
-    };
-    if crate::check_degenerate(&mesh).is_err() {
-        split_slivers(mesh, report)
-    } else {
-        mesh
+    let mut mesh = drop_collapsed(mesh, report);
+    if check_closed(&mesh).is_err() {
+        mesh = drop_duplicates(mesh, report);
+        if let Err(e) = check_closed(&mesh) {
+            return (mesh, Err(e));
+        }
     }
+    if check_degenerate(&mesh).is_err() {
+        mesh = split_slivers(mesh, report);
+        let checked = check_closed(&mesh).and_then(|()| check_degenerate(&mesh));
+        return (mesh, checked);
+    }
+    (mesh, Ok(()))
 }
 
 /// Step 1: joins points within `tol` of each other; every vertex takes its group's
@@ -134,43 +145,111 @@ fn join_points(mut mesh: Mesh, tol: f64, report: &mut RepairReport) -> Mesh {
 /// its new number (groups numbered by their first point, in point order, as exact
 /// welding numbers points) and its group's first point, and the group count; `None` when
 /// no two points are that close.
+///
+/// Broad phase without hashing: a uniform grid of about one cell per point over the
+/// bounds (cells follow the mesh's area where it is flat), filled by a counting sort; a
+/// crowded cell's points sorted by x. A point looks for partners in its own cell and,
+/// only when it lies within `tol` of a cell's side, in the neighbour there.
 fn join_within(mesh: &Mesh, first: &[u32], tol: f64) -> Option<(Vec<u32>, Vec<u32>, u32)> {
     let n = first.len();
     let pos: Vec<[f64; 3]> = first
         .iter()
         .map(|&v| mesh.positions[v as usize].map(|c| c as f64))
         .collect();
-    let largest = pos.iter().flatten().fold(0.0f64, |m, c| m.max(c.abs()));
-    // Cells 16 tolerances wide (coarser only where coordinates would overflow i64).
-    let cell = (16.0 * tol).max(largest / (1u64 << 40) as f64);
-    let key = |c: f64| (c / cell).floor() as i64;
-    let mut heads: FastMap<[i64; 3], u32> = FastMap::default();
-    heads.reserve(n);
-    let mut next = vec![u32::MAX; n];
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for q in &pos {
+        for k in 0..3 {
+            lo[k] = lo[k].min(q[k]);
+            hi[k] = hi[k].max(q[k]);
+        }
+    }
+    let ext = [0, 1, 2].map(|k| hi[k] - lo[k]);
+    let largest = ext.iter().fold(0.0f64, |m, &e| m.max(e));
+    // About one point a cell (at most about 4n + 4096 cells), never thinner than the
+    // tolerance, so a point's partners lie in its cell or the next.
+    let mut cell = cell_size(ext, n)
+        .max(2.0 * tol)
+        .max(largest / (1 << 20) as f64);
+    let cells_for = |cell: f64| {
+        ext.iter()
+            .map(|&e| (e / cell) as usize + 1)
+            .product::<usize>()
+    };
+    while cells_for(cell) > 4 * n + 4096 {
+        cell *= 1.5;
+    }
+    let dims = ext.map(|e| (e / cell) as usize + 1);
+    let axis = |c: f64, k: usize| (((c - lo[k]) / cell) as usize).min(dims[k] - 1);
+    let index = |c: [usize; 3]| (c[0] * dims[1] + c[1]) * dims[2] + c[2];
+    // Counting sort of the points by cell: cell c holds order[start[c]..start[c + 1]].
+    let cell_of: Vec<u32> = pos
+        .iter()
+        .map(|q| index([0, 1, 2].map(|k| axis(q[k], k))) as u32)
+        .collect();
+    let mut start = vec![0u32; dims.iter().product::<usize>() + 1];
+    for &c in &cell_of {
+        start[c as usize + 1] += 1;
+    }
+    for c in 1..start.len() {
+        start[c] += start[c - 1];
+    }
+    let mut fill = start.clone();
+    let mut order = vec![0u32; n];
+    for (p, &c) in cell_of.iter().enumerate() {
+        order[fill[c as usize] as usize] = p as u32;
+        fill[c as usize] += 1;
+    }
+    // Crowded cells sorted by x, so that their sweeps stop early.
+    for c in 0..start.len() - 1 {
+        let run = &mut order[start[c] as usize..start[c + 1] as usize];
+        if run.len() > 8 {
+            run.sort_unstable_by(|&a, &b| pos[a as usize][0].total_cmp(&pos[b as usize][0]));
+        }
+    }
+    // Positions in cell order, so that each sweep reads memory in sequence.
+    let spos: Vec<[f64; 3]> = order.iter().map(|&p| pos[p as usize]).collect();
+    let near = |q: [f64; 3], r: [f64; 3]| (0..3).all(|k| (q[k] - r[k]).abs() <= tol);
     let mut uf = UnionFind::new(n);
     let mut joined = false;
-    for p in 0..n {
-        let q = pos[p];
-        let lo = q.map(|c| key(c - tol));
-        let hi = q.map(|c| key(c + tol));
-        for x in lo[0]..=hi[0] {
-            for y in lo[1]..=hi[1] {
-                for z in lo[2]..=hi[2] {
-                    let mut at = heads.get(&[x, y, z]).copied().unwrap_or(u32::MAX);
-                    while at != u32::MAX {
-                        let r = pos[at as usize];
-                        if (0..3).all(|k| (q[k] - r[k]).abs() <= tol) {
-                            uf.union(p as u32, at);
-                            joined = true;
+    for c in 0..start.len() - 1 {
+        let (first, end) = (start[c] as usize, start[c + 1] as usize);
+        let sorted = end - first > 8;
+        for i in first..end {
+            let q = spos[i];
+            for j in i + 1..end {
+                let r = spos[j];
+                if sorted && r[0] - q[0] > tol {
+                    break;
+                }
+                if near(q, r) {
+                    uf.union(order[i], order[j]);
+                    joined = true;
+                }
+            }
+            // Neighbour cells after this one, only across a side the point is near.
+            let home = [0, 1, 2].map(|k| axis(q[k], k));
+            let reach = [0, 1, 2].map(|k| axis(q[k] + tol, k) > home[k]);
+            if !reach.iter().any(|&r| r) {
+                continue;
+            }
+            for dx in 0..=usize::from(reach[0]) {
+                for dy in 0..=usize::from(reach[1]) {
+                    for dz in 0..=usize::from(reach[2]) {
+                        if dx + dy + dz == 0 {
+                            continue;
                         }
-                        at = next[at as usize];
+                        let other = index([home[0] + dx, home[1] + dy, home[2] + dz]);
+                        for j in start[other] as usize..start[other + 1] as usize {
+                            if near(q, spos[j]) {
+                                uf.union(order[i], order[j]);
+                                joined = true;
+                            }
+                        }
                     }
                 }
             }
         }
-        let head = heads.entry(q.map(key)).or_insert(u32::MAX);
-        next[p] = *head;
-        *head = p as u32;
     }
     if !joined {
         return None;

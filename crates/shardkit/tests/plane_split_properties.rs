@@ -169,16 +169,16 @@ fn interpenetrating_cubes() -> Mesh {
     let more = moved.to_buffers();
     let base = b.positions.len() as u32;
     b.positions.extend(more.positions);
-    b.normals
-        .as_mut()
-        .zip(more.normals)
-        .map(|(n, m)| n.extend(m));
-    b.uvs.as_mut().zip(more.uvs).map(|(t, m)| t.extend(m));
+    if let Some((n, m)) = b.normals.as_mut().zip(more.normals) {
+        n.extend(m);
+    }
+    if let Some((t, m)) = b.uvs.as_mut().zip(more.uvs) {
+        t.extend(m);
+    }
     b.indices.extend(more.indices.iter().map(|i| i + base));
-    b.materials
-        .as_mut()
-        .zip(more.materials)
-        .map(|(a, m)| a.extend(m));
+    if let Some((a, m)) = b.materials.as_mut().zip(more.materials) {
+        a.extend(m);
+    }
     Mesh::from_buffers(b).unwrap()
 }
 

@@ -273,3 +273,32 @@ fn issue_7_repair_leaves_collinear_holes_open() {
         Err(shardkit::InvariantError::OpenEdge { .. })
     ));
 }
+
+/// Used to hang (found through the npm package's `inspect`, issue 18): on a flat mesh
+/// the self-intersection grid sized its cells from the volume, floored at 1/1024 of the
+/// mesh's size, so a plane of 8 triangles was entered in half a million cells and took
+/// 1.5 s in wasm. Cells now follow the mesh's area: a flat grid of 20,000 triangles is
+/// checked in a few cells per triangle.
+#[test]
+fn issue_18_self_intersections_of_a_flat_mesh_are_cheap() {
+    let n = 100u32;
+    let mut positions = Vec::new();
+    for j in 0..=n {
+        for i in 0..=n {
+            positions.push([i as f32 / n as f32, 0.0, j as f32 / n as f32]);
+        }
+    }
+    let at = |i: u32, j: u32| j * (n + 1) + i;
+    let mut triangles = Vec::new();
+    for j in 0..n {
+        for i in 0..n {
+            triangles.push([at(i, j), at(i, j + 1), at(i + 1, j)]);
+            triangles.push([at(i + 1, j), at(i, j + 1), at(i + 1, j + 1)]);
+        }
+    }
+    let flat = shardkit::Mesh::from_triangles(positions, triangles).unwrap();
+    assert!(shardkit::self_intersections(&flat, 10).is_empty());
+    let report = shardkit::inspect(&flat);
+    assert_eq!(report.self_intersections, 0);
+    assert!(!report.closed);
+}
