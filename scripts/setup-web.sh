@@ -5,7 +5,8 @@
 #   - wasm-bindgen-cli at the exact version of the wasm-bindgen crate in Cargo.lock,
 #     built from crates.io with `cargo install` (no prebuilt binary);
 #   - Debian's chromium at /usr/bin/chromium (apt-get; needs root), for the browser tests;
-#   - `npm ci` in web/shardkit and web/demo, from their package-lock.json files.
+#   - `npm ci` in web/shardkit and web/demo, from their package-lock.json files (while
+#     the rest runs).
 # Environment: SKIP_CHROMIUM=1 leaves chromium out (Node tests only).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -18,6 +19,21 @@ if [ -z "$bindgen_version" ]; then
   say "no wasm-bindgen in Cargo.lock"
   exit 1
 fi
+
+# The npm packages install while cargo builds wasm-bindgen-cli: one waits on the network
+# and the disk, the other on the CPU.
+npm_install() {
+  for dir in web/shardkit web/demo; do
+    # Reinstall only when package-lock.json changed since the last install.
+    stamp="$dir/node_modules/.package-lock.json"
+    if [ ! -f "$stamp" ] || [ "$dir/package-lock.json" -nt "$stamp" ]; then
+      say "npm ci in $dir"
+      (cd "$root/$dir" && npm ci --no-audit --no-fund --loglevel=error)
+    fi
+  done
+}
+npm_install &
+npm_job=$!
 
 if ! rustup target list --installed | grep -qx wasm32-unknown-unknown; then
   say "rustup target add wasm32-unknown-unknown"
@@ -38,12 +54,8 @@ if [ "${SKIP_CHROMIUM:-0}" != "1" ] && [ ! -x /usr/bin/chromium ]; then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q chromium
 fi
 
-for dir in web/shardkit web/demo; do
-  # Reinstall only when package-lock.json changed since the last install.
-  stamp="$dir/node_modules/.package-lock.json"
-  if [ ! -f "$stamp" ] || [ "$dir/package-lock.json" -nt "$stamp" ]; then
-    say "npm ci in $dir"
-    (cd "$root/$dir" && npm ci --no-audit --no-fund --loglevel=error)
-  fi
-done
+if ! wait "$npm_job"; then
+  say "npm ci failed"
+  exit 1
+fi
 say "done"

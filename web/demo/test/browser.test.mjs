@@ -246,9 +246,10 @@ test('damage: a shot and a click swap the crate to its damaged models; a third c
   await finish(page, errors, 'damage');
 });
 
-test('prefractured: a shot swaps the torus to the fragments the CLI made in the build', async () => {
+test('prefractured: a shot swaps the torus to the fragments the build made', async () => {
   const manifest = JSON.parse(readFileSync(join(root, 'public/generated/prefractured.json'), 'utf8'));
-  const pieces = Number(manifest.command.match(/--pieces (\d+)/)[1]);
+  const pieces = manifest.pieces;
+  assert.ok(Number.isInteger(pieces) && pieces > 1, `the manifest says ${pieces} pieces`);
   const { page, errors } = await open('?scene=prefractured&seed=1');
   const { after } = await shootAndBreak(page);
   assert.equal(after.fragmentsMade, pieces, `the ${pieces} fragments of the GLB`);

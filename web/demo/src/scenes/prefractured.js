@@ -1,6 +1,7 @@
 // Scene "prefractured" (thesis 2.1): an object that swaps to fragments made ahead of
-// time when it is hit. The fragments come from a GLB that `shardkit fracture` wrote
-// during the build (scripts/build-web.sh; generated/prefractured.json says from what),
+// time when it is hit. The fragments come from a GLB that the build wrote with the npm
+// package in Node (web/demo/scripts/make-prefractured.mjs; generated/prefractured.json
+// says from what; `shardkit fracture` writes the same layout),
 // loaded with three's GLTFLoader: one node per fragment at its centroid, one primitive
 // per material, the inside material marked `extras.shardkit = "inside"`.
 import { BufferGeometry } from 'three';
@@ -11,7 +12,7 @@ import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 export const title = 'Pre-fractured swap';
 export const view = { eye: [0.8, 1.3, 3.2], target: [0, 0.5, 0] };
 export const fields = ['strength'];
-export const fieldsNote = 'Fragments: made by `shardkit fracture` in the build (generated/prefractured.json).';
+export const fieldsNote = 'Fragments: made ahead of time in the build (generated/prefractured.json).';
 export const defaults = { strength: 1500 };
 
 /**
