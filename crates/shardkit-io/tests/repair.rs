@@ -63,7 +63,9 @@ fn duplicate_vertices_merge_and_a_dirty_mesh_comes_out_closed() {
     check_closed(&fixed).unwrap();
     assert!((volume(&fixed) - 8.0).abs() < 1e-9, "{}", volume(&fixed));
     assert_eq!(report.duplicates_removed, 1);
-    assert_eq!(report.degenerate_removed, 1);
+    // The repeated-point triangle goes in welding, repair's first step.
+    assert_eq!(report.collapsed_removed, 1, "{report:?}");
+    assert_eq!(report.degenerate_removed, 0, "{report:?}");
     assert_eq!(report.holes_closed, 1);
     assert!(report.triangles_flipped > 0);
     assert!(report.vertices_merged > 0);
