@@ -441,7 +441,8 @@ def main():
             if not check:
                 with open(path, "wb") as f:
                     f.write(data)
-    extra = sorted(set(os.listdir(ROOT)) - set(want) - {"README.md"})
+    # corpus/real holds the real-mesh corpus (scripts/make-real-corpus.mjs, issue 18).
+    extra = sorted(set(os.listdir(ROOT)) - set(want) - {"README.md", "real"})
     for name in extra:
         differ.append(name + " (not made by this script)")
         if not check:

@@ -25,6 +25,11 @@ stage() { echo "== $* ($((SECONDS - t0)) s so far)"; }
 
 stage "corpus is what scripts/make-corpus.py makes"
 python3 scripts/make-corpus.py --check
+if [ -d web/shardkit/node_modules/three ]; then
+  node scripts/make-real-corpus.mjs --check
+else
+  echo "SKIP: corpus/real not checked against scripts/make-real-corpus.mjs (run scripts/setup-web.sh for three)"
+fi
 
 # With --extra, the all-features workspace run of scripts/test.sh has run these already
 # (and test-web.sh the wasm ones); the serial builds below are what it cannot run.
