@@ -37,3 +37,24 @@ fn issue_7_glb_length_below_header() {
         "{err}"
     );
 }
+
+/// Used to break (fuzz target `read_ply`, once `Solid::new` welded, issue 18): a cube
+/// whose corners span 1e-40 to 8e31. The default tolerance (2 ulps of the largest
+/// coordinate) joined its small corners, which folded it into two triangle pairs back to
+/// back: closed, enclosing nothing, and rounding made the volume positive, so it passed
+/// as a solid and a cut gave a non-manifold piece. Welding now drops a triangle with its
+/// reverse whenever it joined anything, so nothing is left: a typed error.
+#[test]
+fn issue_18_welding_folds_a_cube_flat() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/regressions/issue_18_welded_ply_cube.ply");
+    let scene = read_scene(&path).unwrap();
+    let mesh = scene.objects[0].mesh.clone();
+    assert_eq!(
+        shardkit::Solid::new(mesh.clone()),
+        Err(shardkit::InvariantError::NothingLeft)
+    );
+    let (welded, report) = shardkit::weld(&mesh, shardkit::Weld::Auto);
+    assert_eq!(welded.triangle_count(), 0, "{report:?}");
+    assert_eq!(report.duplicates_removed, 4, "{report:?}");
+}

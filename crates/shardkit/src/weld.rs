@@ -15,7 +15,8 @@
 //!    so seams stay split for rendering. From here on positions are exact input again.
 //! 2. **Collapsed triangles** (two corners on one point) are dropped; an edge collapse
 //!    keeps a closed surface closed.
-//! 3. **Duplicate triangles** (only looked for when the mesh is not closed): a triangle
+//! 3. **Duplicate triangles** (looked for when the mesh is not closed or step 1 or 2
+//!    changed something): a triangle
 //!    whose three points another has in the same order is dropped, and a triangle with
 //!    its exact reverse (a zero-thickness fin) is dropped with it.
 //! 4. **Slivers** (three distinct collinear points, only looked for when an exact test
@@ -86,9 +87,12 @@ pub(crate) fn weld_within(
     tol: f64,
     report: &mut RepairReport,
 ) -> (Mesh, Result<(), InvariantError>) {
+    let before = report.clone();
     let mesh = join_points(mesh, tol, report);
     let mut mesh = drop_collapsed(mesh, report);
-    if check_closed(&mesh).is_err() {
+    // Joining can fold a surface onto itself (a triangle and its reverse, closed but
+    // enclosing nothing), so duplicates are looked for whenever it joined something.
+    if *report != before || check_closed(&mesh).is_err() {
         mesh = drop_duplicates(mesh, report);
         if let Err(e) = check_closed(&mesh) {
             return (mesh, Err(e));
