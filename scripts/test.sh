@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs every test of the workspace. Needs the Rust toolchains (stable; nightly for the fuzz
-# pass), Python 3 and Node 20; the scripts install the rest (crates, npm packages, the
-# wasm target, wasm-bindgen-cli, cargo-fuzz). The built-in meshes are in the repository.
+# pass), Python 3 (with venv) and Node 20; the scripts install the rest (crates, npm
+# packages, the wasm target, wasm-bindgen-cli, cargo-fuzz, Python packages in a venv,
+# Debian's chromium and blender). The built-in meshes are in the repository.
 # Tests that read ../shared/meshes skip with a message where it is absent.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,6 +13,8 @@ cargo test -p shardkit --no-default-features --lib
 cargo test --workspace --doc --all-features
 ./scripts/test-gltf.sh
 ./scripts/test-web.sh
+# The Python package (pytest) and the Blender add-on (headless Blender).
+./scripts/test-python.sh
 # Issue 7's checks that the runs above leave out: serial goldens, 10 million triangles,
 # a short pass of every fuzz target (nightly).
 ./scripts/test-robustness.sh --extra
