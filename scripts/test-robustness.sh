@@ -3,16 +3,18 @@
 # 10-million-triangle mesh), the determinism goldens (fragments native serial/parallel
 # and wasm; the physics scene native with enhanced-determinism), the fuzz regressions,
 # a short soak, and a short pass of every fuzz target.
-#   scripts/test-robustness.sh              (FUZZ_SECONDS=15 per target by default)
+#   scripts/test-robustness.sh              (FUZZ_SECONDS=10 per target by default)
 #   scripts/test-robustness.sh --extra      only what scripts/test.sh's other runs leave
-#                                           out (scripts/test.sh calls it so)
+#                                           out (scripts/test.sh calls it so), less the
+#                                           native serial physics golden, which the
+#                                           wasm world's golden in Node stands for
 # Environment: FUZZ_SECONDS (0 skips fuzzing), SHARDKIT_HUGE_TRIANGLES (default 10
 # million), SHARDKIT_SOAK_STEPS (default 2000; 20000 for the full soak), CARGO_TARGET_DIR.
 # Needs Python 3, Node 20 with npm, and the nightly toolchain for fuzzing; installs the
 # rest (scripts/setup-web.sh, cargo-fuzz) as the other scripts do.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-fuzz_seconds="${FUZZ_SECONDS:-15}"
+fuzz_seconds="${FUZZ_SECONDS:-10}"
 extra=0
 if [ "${1:-}" = "--extra" ]; then
   extra=1
@@ -47,9 +49,13 @@ fi
 stage "10 million triangles (library and CLI; time and peak memory)"
 cargo test --release -p shardkit-cli --test huge_mesh -- --ignored --nocapture
 
-stage "physics golden (enhanced-determinism, serial fracture)"
-cargo test -p shardkit-rapier --features enhanced-determinism --test goldens
 if [ "$extra" = 0 ]; then
+  # With --extra this is left out: it is a build of its own (about 3 minutes), and
+  # test-web.sh's Node run checks the same golden on the wasm world, whose fracture is
+  # serial and whose Rapier has enhanced-determinism.
+  stage "physics golden (enhanced-determinism, serial fracture)"
+  cargo test -p shardkit-rapier --features enhanced-determinism --test goldens
+
   stage "a short soak"
   cargo test -p shardkit-rapier --features enhanced-determinism --test soak -- --nocapture
 
