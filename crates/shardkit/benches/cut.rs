@@ -10,11 +10,10 @@
 #[path = "../tests/common/mod.rs"]
 mod common;
 
-use common::{cap_polygons, load_obj, shared_dir};
+use common::{cap_polygons, load_obj, median_ms, shared_dir};
 use shardkit::{builtin, plane_split, triangulate_constrained, CutOptions, Mesh, Plane};
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
 use std::sync::OnceLock;
-use std::time::Instant;
 
 const SIZES: &[&str] = &[
     "bunny-reduced",
@@ -81,30 +80,18 @@ fn spade_cdt(pts: &[[f64; 2]], edges: &[[u32; 2]]) -> usize {
     cdt.num_inner_faces()
 }
 
-fn median_ms(mut f: impl FnMut()) -> f64 {
-    let mut t: Vec<f64> = (0..31)
-        .map(|_| {
-            let s = Instant::now();
-            f();
-            s.elapsed().as_secs_f64() * 1e3
-        })
-        .collect();
-    t.sort_by(f64::total_cmp);
-    t[t.len() / 2]
-}
-
 fn summary() {
     println!("| mesh | triangles | cut (ms) | cap points | shardkit CDT (ms) | spade CDT (ms) | shardkit/spade |");
     println!("|---|---|---|---|---|---|---|");
     for s in scenes() {
-        let cut = median_ms(|| {
+        let cut = median_ms(31, || {
             divan::black_box(plane_split(&s.mesh, &s.plane, &CutOptions::default()).ok());
         });
         let (p, e) = &s.cap;
-        let ours = median_ms(|| {
+        let ours = median_ms(31, || {
             divan::black_box(triangulate_constrained(p, e).ok());
         });
-        let theirs = median_ms(|| {
+        let theirs = median_ms(31, || {
             divan::black_box(spade_cdt(p, e));
         });
         println!(

@@ -8,21 +8,9 @@
 #[path = "../tests/common/mod.rs"]
 mod common;
 
-use common::{load_obj, shared_dir};
+use common::{load_obj, median_ms, shared_dir};
 use shardkit::{builtin, weld, Mesh, Solid, SolidOptions, Weld};
 use std::time::Instant;
-
-fn median_ms(runs: usize, mut f: impl FnMut()) -> f64 {
-    let mut t: Vec<f64> = (0..runs)
-        .map(|_| {
-            let s = Instant::now();
-            f();
-            s.elapsed().as_secs_f64() * 1e3
-        })
-        .collect();
-    t.sort_by(f64::total_cmp);
-    t[t.len() / 2]
-}
 
 fn memcpy_8mb_ms() -> f64 {
     let src = vec![1u8; 8 << 20];

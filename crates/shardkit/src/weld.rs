@@ -288,16 +288,19 @@ fn retain(mesh: Mesh, keep: impl Fn(usize) -> bool) -> Mesh {
 
 /// Step 2: drops triangles with two corners on one point.
 fn drop_collapsed(mesh: Mesh, report: &mut RepairReport) -> Mesh {
-    let collapsed = |t: usize| {
-        let p = mesh.triangles[t].map(|v| mesh.points[v as usize]);
-        p[0] == p[1] || p[1] == p[2] || p[2] == p[0]
-    };
-    let dropped = (0..mesh.triangles.len()).filter(|&t| collapsed(t)).count();
+    let keep: Vec<bool> = mesh
+        .triangles
+        .iter()
+        .map(|t| {
+            let p = t.map(|v| mesh.points[v as usize]);
+            p[0] != p[1] && p[1] != p[2] && p[2] != p[0]
+        })
+        .collect();
+    let dropped = keep.iter().filter(|&&k| !k).count();
     if dropped == 0 {
         return mesh;
     }
     report.collapsed_removed += dropped;
-    let keep: Vec<bool> = (0..mesh.triangles.len()).map(|t| !collapsed(t)).collect();
     retain(mesh, |t| keep[t])
 }
 

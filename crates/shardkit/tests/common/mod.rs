@@ -324,3 +324,16 @@ pub fn check_fragments(
         );
     }
 }
+
+/// The median time of `runs` calls of `f`, in ms (for the benchmarks, which print it).
+pub fn median_ms(runs: usize, mut f: impl FnMut()) -> f64 {
+    let mut t: Vec<f64> = (0..runs.max(1))
+        .map(|_| {
+            let s = std::time::Instant::now();
+            f();
+            s.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    t.sort_by(f64::total_cmp);
+    t[t.len() / 2]
+}
