@@ -228,13 +228,20 @@ fn run_case(mesh_path: &Path, pieces: usize, method: &str, repeat: usize) -> Res
         parallel: false,
         ..Default::default()
     };
-    let fracture = || -> Result<Vec<Fragment>, FractureError> {
+    let fracture_with = |parallel: bool| -> Result<Vec<Fragment>, FractureError> {
         if method == "voronoi" {
-            fracture_voronoi(&solid, &voronoi)
+            fracture_voronoi(
+                &solid,
+                &VoronoiOptions {
+                    parallel,
+                    ..voronoi.clone()
+                },
+            )
         } else {
-            fracture_planar(&solid, &planar)
+            fracture_planar(&solid, &PlanarOptions { parallel, ..planar })
         }
     };
+    let fracture = || fracture_with(false);
     let before = status_kib("VmRSS:");
     use std::sync::atomic::Ordering::Relaxed;
     let heap_before = HEAP_NOW.load(Relaxed);
@@ -254,6 +261,16 @@ fn run_case(mesh_path: &Path, pieces: usize, method: &str, repeat: usize) -> Res
         std::hint::black_box(f);
     }
     times.sort_by(f64::total_cmp);
+    // The same with the `parallel` option (a round's pieces on several threads).
+    let mut parallel_times = Vec::with_capacity(repeat);
+    for _ in 0..repeat {
+        let t = Instant::now();
+        let f = fracture_with(true).map_err(|e| e.to_string())?;
+        parallel_times.push(t.elapsed().as_secs_f64() * 1e3);
+        std::hint::black_box(f);
+    }
+    parallel_times.sort_by(f64::total_cmp);
+    let copy_ms = copy_time_ms(out_bytes as usize);
     // Working memory: the heap's peak during the fracture beyond what its output holds.
     let working_kib = (heap_peak.saturating_sub(heap_output) / 1024) as u64;
     let mut line = json!({
@@ -262,6 +279,9 @@ fn run_case(mesh_path: &Path, pieces: usize, method: &str, repeat: usize) -> Res
         "pieces": pieces,
         "median_ms": times[times.len() / 2],
         "min_ms": times[0],
+        "parallel_median_ms": parallel_times[parallel_times.len() / 2],
+        "threads": std::thread::available_parallelism().map_or(1, |n| n.get()),
+        "copy_ms": copy_ms,
         "fragments": frags.len(),
         "vertices": frags.iter().map(|f| f.mesh().vertex_count()).sum::<usize>(),
         "positions": frags.iter().map(|f| f.mesh().point_count()).sum::<usize>(),
@@ -284,6 +304,23 @@ fn run_case(mesh_path: &Path, pieces: usize, method: &str, repeat: usize) -> Res
     }
     println!("{line}");
     Ok(())
+}
+
+/// The median time, in ms, of copying `bytes` bytes once from one buffer to another
+/// (both touched before): the floor under any fracture that writes that much output.
+fn copy_time_ms(bytes: usize) -> f64 {
+    let src: Vec<u8> = (0..bytes).map(|i| i as u8).collect();
+    let mut dst = vec![1u8; bytes];
+    let mut times: Vec<f64> = (0..9)
+        .map(|_| {
+            let t = Instant::now();
+            dst.copy_from_slice(std::hint::black_box(&src));
+            std::hint::black_box(&dst);
+            t.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    times[times.len() / 2]
 }
 
 fn spawn_case(mesh: &Path, pieces: usize, method: &str, repeat: usize) -> Value {
@@ -595,8 +632,12 @@ fn main() -> ExitCode {
              A peer case is limited to {} s (loading and all its repeats together). \
              Working / output: the heap's peak during the fracture beyond the heap its \
              fragments hold, over the latter (counted by the runner's allocator); peak RSS \
-             is the whole process's, mesh loading included.\n",
-            args.peer_timeout_s
+             is the whole process's, mesh loading included. Parallel: the same fracture \
+             with the `parallel` option on ({} threads here), and peer time over it. Copy: \
+             the time of copying the fragments' bytes once in the same process; × copy is \
+             shardkit's single-threaded time over it (the distance from the limit).\n",
+            args.peer_timeout_s,
+            std::thread::available_parallelism().map_or(1, |n| n.get())
         );
         if voronoi {
             md.push_str(
@@ -605,9 +646,9 @@ fn main() -> ExitCode {
                  three-pinata draws its sites in the bounding box, so cells outside the bunny \
                  give no fragment.\n\n",
             );
-            md.push_str("| mesh | pieces | shardkit ms | sites ms | three-pinata ms | ratio | fragments | three-pinata fragments | peak RSS MiB | working / output |\n|---|---|---|---|---|---|---|---|---|---|\n");
+            md.push_str("| mesh | pieces | shardkit ms | sites ms | three-pinata ms | ratio | parallel ms | ratio | fragments | three-pinata fragments | peak RSS MiB | working / output | copy ms | × copy |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
         } else {
-            md.push_str("| mesh | pieces | shardkit ms | three-pinata ms | ratio | manifold3d ms | ratio | fragments | peak RSS MiB | working / output |\n|---|---|---|---|---|---|---|---|---|---|\n");
+            md.push_str("| mesh | pieces | shardkit ms | three-pinata ms | ratio | manifold3d ms | ratio | parallel ms | three-pinata ratio | manifold3d ratio | fragments | peak RSS MiB | working / output | copy ms | × copy |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
         }
         let mut rows: Vec<_> = ours.iter().filter(|((m, _, _), _)| m == method).collect();
         rows.sort_by_key(|((_, size, p), _)| (rank(size), *p));
@@ -618,6 +659,17 @@ fn main() -> ExitCode {
                 _ => "—".into(),
             };
             let frags = field(Some(v), "fragments");
+            // The parallel run as a row of its own for `cell` and `ratio`.
+            let par = v
+                .get("parallel_median_ms")
+                .map(|t| json!({ "median_ms": t }));
+            let par_cell = par.as_ref().map_or("—".into(), |p| cell(Some(p)));
+            let par_ratio =
+                |peer: Option<&Value>| par.as_ref().map_or("—".into(), |p| ratio(peer, p));
+            let (copy, to_copy) = match (v["copy_ms"].as_f64(), ms(v)) {
+                (Some(c), Some(t)) if c > 0.0 => (format!("{c:.3}"), format!("{:.0}×", t / c)),
+                _ => ("—".into(), "—".into()),
+            };
             let rss = v["max_rss_kb"].as_f64().unwrap_or(0.0) / 1024.0;
             if voronoi {
                 let sites = v["sites_ms"]
@@ -629,20 +681,23 @@ fn main() -> ExitCode {
                     .map_or("—".into(), |n| n.to_string());
                 let _ = writeln!(
                     md,
-                    "| bunny-{size} | {p} | {} | {sites} | {} | {} | {frags} | {pf} | {rss:.1} | {work} |",
+                    "| bunny-{size} | {p} | {} | {sites} | {} | {} | {par_cell} | {} | {frags} | {pf} | {rss:.1} | {work} | {copy} | {to_copy} |",
                     cell(Some(v)),
                     cell(pinata.get(key)),
                     ratio(pinata.get(key), v),
+                    par_ratio(pinata.get(key)),
                 );
             } else {
                 let _ = writeln!(
                     md,
-                    "| bunny-{size} | {p} | {} | {} | {} | {} | {} | {frags} | {rss:.1} | {work} |",
+                    "| bunny-{size} | {p} | {} | {} | {} | {} | {} | {par_cell} | {} | {} | {frags} | {rss:.1} | {work} | {copy} | {to_copy} |",
                     cell(Some(v)),
                     cell(pinata.get(key)),
                     ratio(pinata.get(key), v),
                     cell(manifold.get(key)),
                     ratio(manifold.get(key), v),
+                    par_ratio(pinata.get(key)),
+                    par_ratio(manifold.get(key)),
                 );
             }
         }

@@ -2,7 +2,11 @@
 //! fail on speed).
 //!
 //! 1. Every named scene: the median and worst Rapier step, the worst fracture frame, the
-//!    most fragments and the final-state hash.
+//!    most fragments and the final-state hash; then the same scene with fracture jobs
+//!    (`fracture_delay` 2), stepped in real time (one step per 1/60 s, as a game does),
+//!    with its worst frame, waits for jobs included. Then `bunny-large-drop`: the
+//!    278k-triangle bunny of ../shared/meshes dropped onto the floor, breaking into 100
+//!    Voronoi pieces, with jobs off and on.
 //! 2. Steps with 400 fragments awake.
 //! 3. The frame in which a bunny breaks into 100 pieces, colliders included (the
 //!    thesis's measure), on bunny-small and bunny-large from ../shared/meshes (skipped
@@ -14,8 +18,8 @@
 use shardkit::{Mesh, Solid};
 use shardkit_bench::load_obj;
 use shardkit_rapier::{
-    run_scene, Breakage, Budgets, ColliderKind, DestructionWorld, Material, Motion, WorldOptions,
-    SCENE_NAMES,
+    run_scene, scene_with_delay, Breakage, Budgets, ColliderKind, DestructionWorld, Material,
+    Motion, StepReport, WorldOptions, SCENE_NAMES,
 };
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -95,6 +99,78 @@ fn fracture_frame(
     ))
 }
 
+/// Steps `step` `steps` times in real time, one step per `dt` seconds (sleeping out the
+/// rest of each frame, as a game at a fixed rate does), so that fracture jobs run beside
+/// the steps as they would in a game; returns every step's report.
+fn paced(steps: u64, dt: f64, mut step: impl FnMut() -> StepReport) -> Vec<StepReport> {
+    let start = std::time::Instant::now();
+    let mut out = Vec::with_capacity(steps as usize);
+    for k in 1..=steps {
+        out.push(step());
+        let due = std::time::Duration::from_secs_f64(dt * k as f64);
+        if let Some(rest) = due.checked_sub(start.elapsed()) {
+            std::thread::sleep(rest);
+        }
+    }
+    out
+}
+
+/// The worst `frame_ms`, the worst of the steps with a fracture or a swap, and the
+/// total wait for jobs, over `reports`.
+fn frames_of(reports: &[StepReport]) -> (f64, f64, f64) {
+    let all: Vec<f64> = reports.iter().map(|r| r.frame_ms).collect();
+    let breaking: Vec<f64> = reports
+        .iter()
+        .filter(|r| !r.fractures.is_empty() || !r.jobs_started.is_empty())
+        .map(|r| r.frame_ms)
+        .collect();
+    (
+        max(&all),
+        max(&breaking),
+        reports.iter().map(|r| r.wait_ms).sum(),
+    )
+}
+
+/// `bunny-large-drop`: `solid` dropped 1 m onto the floor, breaking at the contact into
+/// 100 Voronoi pieces, for `steps` steps (in real time when `delay` > 0); the reports.
+fn bunny_drop(solid: &Solid, steps: u64, delay: u32) -> Result<Vec<StepReport>, String> {
+    let options = WorldOptions {
+        budgets: Budgets {
+            max_fragments: 1000,
+            ..Default::default()
+        },
+        fracture_delay: delay,
+        ..Default::default()
+    };
+    let dt = options.dt as f64;
+    let mut w = DestructionWorld::new(options).map_err(|e| e.to_string())?;
+    w.add_static_box([0.0, -0.5, 0.0], [20.0, 0.5, 20.0])
+        .map_err(|e| e.to_string())?;
+    let material = Material {
+        density: 1000.0,
+        strength: 50.0,
+        breakage: Breakage::Voronoi {
+            pieces: 100,
+            radius: 0.5,
+            falloff: 0.0,
+        },
+        ..Default::default()
+    };
+    w.add_destructible(
+        solid.clone(),
+        [0.0, 1.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+        Motion::Dynamic,
+        material,
+    )
+    .map_err(|e| e.to_string())?;
+    Ok(if delay == 0 {
+        (0..steps).map(|_| w.step()).collect()
+    } else {
+        paced(steps, dt, || w.step())
+    })
+}
+
 /// Physics ms of the steps with 380 or more fragments awake, after a 1 m crate breaks
 /// into 400 pieces 1 m above the floor; and the most fragments awake.
 fn pile_400(steps: u64, collider: ColliderKind) -> Result<(Vec<f64>, usize), String> {
@@ -148,7 +224,9 @@ fn main() -> ExitCode {
     let mut steps = 300u64;
     let mut repeat = 5usize;
     let mut hull_points = match Material::default().collider {
-        ColliderKind::Hull { max_points } => max_points as u64,
+        ColliderKind::Hull { max_points } | ColliderKind::ContainingHull { max_points } => {
+            max_points as u64
+        }
         ColliderKind::Decomposition(_) => 64,
     };
     let mut args = std::env::args().skip(1);
@@ -169,8 +247,13 @@ fn main() -> ExitCode {
         std::thread::available_parallelism().map_or(1, |n| n.get())
     );
     println!("\n## Named scenes, {steps} steps of 1/60 s\n");
-    println!("| scene | median step | worst step | worst fracture frame | fractures | most fragments | final hash |");
-    println!("|---|---|---|---|---|---|---|");
+    println!(
+        "Jobs off: the fracture is done in the step of the hit. Jobs on: `fracture_delay` 2, \
+              fragments 2 steps after the hit, the scene stepped in real time; worst frame is the \
+              most any step held the thread (`frame_ms`: physics, swaps, waits for jobs).\n"
+    );
+    println!("| scene | median step | worst step | worst fracture frame, jobs off | worst frame, jobs on | worst hit or swap frame, jobs on | waits, jobs on | fractures | most fragments | final hash (jobs off) |");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
     for name in SCENE_NAMES {
         let run = match run_scene(name, steps, 1) {
             Ok(r) => r,
@@ -194,8 +277,16 @@ fn main() -> ExitCode {
             .max()
             .unwrap_or(0);
         let worst = max(&phys);
+        let jobs = match scene_with_delay(name, 1, 2) {
+            Ok(mut s) => paced(steps, 1.0 / 60.0, || s.step()),
+            Err(e) => {
+                eprintln!("{name}: {e}");
+                return ExitCode::FAILURE;
+            }
+        };
+        let (worst_on, breaking_on, waits) = frames_of(&jobs);
         println!(
-            "| {name} | {:.2} ms | {:.2} ms | {:.1} ms | {fractures} | {most} | {:016x} |",
+            "| {name} | {:.2} ms | {:.2} ms | {:.1} ms | {worst_on:.1} ms | {breaking_on:.1} ms | {waits:.1} ms | {fractures} | {most} | {:016x} |",
             median(&mut phys),
             worst,
             max(&frames),
@@ -245,6 +336,47 @@ fn main() -> ExitCode {
             eprintln!("pile-400: {e}");
             return ExitCode::FAILURE;
         }
+    }
+
+    println!("\n## bunny-large-drop: the 278k-triangle bunny falls 1 m and breaks into 100 Voronoi pieces\n");
+    let large =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/meshes/bunny-large.obj");
+    if large.is_file() {
+        let solid = match load_obj(&large).and_then(|m| stand(&m, 0.5)) {
+            Ok(s) => s,
+            Err(e) => {
+                eprintln!("bunny-large-drop: {e}");
+                return ExitCode::FAILURE;
+            }
+        };
+        println!("| jobs | worst frame | worst hit or swap frame | waits | fractures | hit at step | fragments at step |");
+        println!("|---|---|---|---|---|---|---|");
+        for delay in [0u32, 3] {
+            match bunny_drop(&solid, 90, delay) {
+                Ok(reports) => {
+                    let (worst, breaking, waits) = frames_of(&reports);
+                    let hit = reports
+                        .iter()
+                        .find(|r| !r.jobs_started.is_empty() || !r.fractures.is_empty())
+                        .map_or("—".into(), |r| r.step.to_string());
+                    let swap = reports
+                        .iter()
+                        .find(|r| !r.fractures.is_empty())
+                        .map_or("—".into(), |r| r.step.to_string());
+                    let n: usize = reports.iter().map(|r| r.fractures.len()).sum();
+                    println!(
+                        "| {} | {worst:.1} ms | {breaking:.1} ms | {waits:.1} ms | {n} | {hit} | {swap} |",
+                        if delay == 0 { "off".to_string() } else { format!("on, delay {delay}, real time") }
+                    );
+                }
+                Err(e) => {
+                    eprintln!("bunny-large-drop: {e}");
+                    return ExitCode::FAILURE;
+                }
+            }
+        }
+    } else {
+        println!("SKIP bunny-large-drop: {} absent", large.display());
     }
 
     println!("\n## The fracture frame: a bunny into 100 pieces, colliders included (median of {repeat})\n");

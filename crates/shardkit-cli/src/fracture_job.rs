@@ -91,7 +91,9 @@ pub struct FractureArgs {
 pub struct JobResult {
     /// Each object's name and fragments.
     pub objects: Vec<(String, Vec<Fragment>)>,
-    /// Time spent breaking, in ms.
+    /// Time spent checking (welding and validating) the input as a `Solid`, in ms.
+    pub check_ms: f64,
+    /// Time spent breaking the checked solids, in ms (the check not included).
     pub fracture_ms: f64,
     /// Time spent writing the output file, in ms.
     pub write_ms: f64,
@@ -210,9 +212,10 @@ pub fn run_job(
             .collect()
     };
     let single = targets.len() == 1;
-    let start = Instant::now();
+    let (mut check_ms, mut fracture_ms) = (0.0, 0.0);
     let mut objects = Vec::new();
     for (name, mesh) in targets {
+        let start = Instant::now();
         let solid = Solid::with_options(mesh, &shardkit::SolidOptions { weld }).map_err(|e| {
             let what = if single {
                 String::new()
@@ -228,8 +231,12 @@ pub fn run_job(
                 }
             )
         })?;
+        check_ms += start.elapsed().as_secs_f64() * 1e3;
         let how = method_for(args, &solid)?;
-        let frags = fracture(&solid, &how).map_err(|e| {
+        let start = Instant::now();
+        let frags = fracture(&solid, &how);
+        fracture_ms += start.elapsed().as_secs_f64() * 1e3;
+        let frags = frags.map_err(|e| {
             let what = if single {
                 String::new()
             } else {
@@ -239,7 +246,6 @@ pub fn run_job(
         })?;
         objects.push((name, frags));
     }
-    let fracture_ms = start.elapsed().as_secs_f64() * 1e3;
     let piece_name = |object: &str, i: usize| {
         if single {
             format!("fragment_{i}")
@@ -297,6 +303,7 @@ pub fn run_job(
     }
     Ok(JobResult {
         objects,
+        check_ms,
         fracture_ms,
         write_ms,
         written,
@@ -312,6 +319,7 @@ pub fn job_json(input: &str, args: &FractureArgs, output: Option<&Path>, r: &Job
         "pieces_asked": args.pieces,
         "seed": args.seed,
         "objects": r.objects.len(),
+        "check_ms": r.check_ms,
         "fracture_ms": r.fracture_ms,
         "write_ms": r.write_ms,
         "output": output.map(|o| o.display().to_string()),
@@ -346,11 +354,12 @@ pub fn fracture_one(
         print_json(&job_json(input, args, output, &r))?;
     } else {
         outln!(
-            "{input}: {} fragments of {} object(s) ({} triangles) in {:.3} ms",
+            "{input}: {} fragments of {} object(s) ({} triangles) in {:.3} ms (input checked in {:.3} ms)",
             r.fragment_count(),
             r.objects.len(),
             r.triangle_count(),
-            r.fracture_ms
+            r.fracture_ms,
+            r.check_ms
         );
         if let (Some(o), Some(w)) = (output, r.written) {
             outln!(

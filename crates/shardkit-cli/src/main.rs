@@ -178,6 +178,10 @@ enum Command {
         /// Seed of the fractures.
         #[arg(long, default_value_t = 0)]
         seed: u64,
+        /// Steps between a hit and its fragments, 0 to 3: with 1 to 3 the fracture is a
+        /// job on other threads and the step of the hit does not wait for it.
+        #[arg(long, default_value_t = 0)]
+        fracture_delay: u32,
         /// Print every step as JSON.
         #[arg(long)]
         json: bool,
@@ -560,9 +564,10 @@ fn run(cli: Cli) -> Result<bool, String> {
             name,
             steps,
             seed,
+            fracture_delay,
             json,
         } => {
-            let report = scene::run_scene(&name, steps, seed)?;
+            let report = scene::run_scene(&name, steps, seed, fracture_delay)?;
             if json {
                 outln!("{report}");
             } else {

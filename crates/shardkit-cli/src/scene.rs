@@ -1,23 +1,28 @@
-//! `shardkit scene NAME --steps N [--seed S] [--json]`: runs a named headless scene of
-//! `shardkit-rapier` and reports every step.
+//! `shardkit scene NAME --steps N [--seed S] [--fracture-delay D] [--json]`: runs a named
+//! headless scene of `shardkit-rapier` and reports every step.
 
 use serde_json::{json, Value};
-use shardkit_rapier::{scene, SCENE_NAMES};
+use shardkit_rapier::{scene_with_delay, SCENE_NAMES};
 
-/// Runs the scene and returns its report: one record per step (physics and fracture
-/// milliseconds; counts of fractures, bodies, fragments, awake fragments, triangles) and
+/// Runs the scene and returns its report: one record per step (the milliseconds the step
+/// held the thread, `frame_ms`, and those of physics, fracture and waits for fracture
+/// jobs; counts of fractures, jobs, bodies, fragments, awake fragments, triangles) and
 /// the final state's hash.
-pub fn run_scene(name: &str, steps: u64, seed: u64) -> Result<Value, String> {
-    let mut s = scene(name, seed)
+pub fn run_scene(name: &str, steps: u64, seed: u64, fracture_delay: u32) -> Result<Value, String> {
+    let mut s = scene_with_delay(name, seed, fracture_delay)
         .map_err(|e| format!("scene '{name}': {e} (known: {})", SCENE_NAMES.join(", ")))?;
     let mut records = Vec::with_capacity(steps as usize);
     for _ in 0..steps {
         let r = s.step();
         records.push(json!({
             "step": r.step,
+            "frame_ms": r.frame_ms,
             "physics_ms": r.physics_ms,
             "fracture_ms": r.fracture_ms,
+            "wait_ms": r.wait_ms,
             "fractures": r.fractures.len(),
+            "jobs_started": r.jobs_started.len(),
+            "jobs_in_flight": r.jobs_in_flight,
             "queued": r.queued,
             "bodies": r.bodies,
             "fragments": r.fragments,
@@ -29,6 +34,7 @@ pub fn run_scene(name: &str, steps: u64, seed: u64) -> Result<Value, String> {
     Ok(json!({
         "scene": name,
         "seed": seed,
+        "fracture_delay": fracture_delay,
         "steps": records,
         "mass": s.world.total_mass(),
         "hash": format!("{:016x}", s.world.state_hash()),

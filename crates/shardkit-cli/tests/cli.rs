@@ -147,7 +147,10 @@ fn fracture_writes_n_fragments_and_json() {
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let frags = v["fragments"].as_array().unwrap();
     assert!(frags.len() >= 25);
+    // The input's check (welding and validating it as a solid) is timed apart from the
+    // fracture (issue 13).
     assert!(v["fracture_ms"].as_f64().unwrap() > 0.0);
+    assert!(v["check_ms"].as_f64().unwrap() > 0.0);
     for f in frags {
         assert!(f["volume"].as_f64().unwrap() > 0.0);
         assert_eq!(f["centroid"].as_array().unwrap().len(), 3);
@@ -668,9 +671,11 @@ fn scene_prints_every_step_and_a_reproducible_hash() {
     let steps = a["steps"].as_array().unwrap();
     assert_eq!(steps.len(), 60);
     for s in steps {
-        for key in ["physics_ms", "fracture_ms"] {
+        for key in ["physics_ms", "fracture_ms", "wait_ms"] {
             assert!(s[key].as_f64().unwrap() >= 0.0);
         }
+        // The step's hold on the thread covers its physics (issue 14).
+        assert!(s["frame_ms"].as_f64().unwrap() >= s["physics_ms"].as_f64().unwrap());
         assert!(
             s["bodies"].as_u64().unwrap() >= 13,
             "floor and 12 crates at least"
@@ -682,6 +687,28 @@ fn scene_prints_every_step_and_a_reproducible_hash() {
     assert!(broke >= 1, "nothing broke");
     assert!(steps.last().unwrap()["fragments"].as_u64().unwrap() > 0);
     assert_eq!(a["hash"], run("5")["hash"], "same seed, same final state");
+    // With fracture jobs, each object's fragments come 2 steps after its job starts.
+    let o = shardkit(&[
+        "scene",
+        "tower",
+        "--steps",
+        "60",
+        "--seed",
+        "5",
+        "--fracture-delay",
+        "2",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let jobs: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let js = jobs["steps"].as_array().unwrap();
+    let first_job = js
+        .iter()
+        .position(|s| s["jobs_started"].as_u64().unwrap() > 0);
+    let first_break = js.iter().position(|s| s["fractures"].as_u64().unwrap() > 0);
+    assert_eq!(first_break, first_job.map(|j| j + 2), "jobs {first_job:?}");
+    let bad = shardkit(&["scene", "tower", "--fracture-delay", "4"]);
+    assert_eq!(bad.status.code(), Some(1));
     let text = shardkit(&["scene", "glass-pane", "--steps", "20"]);
     assert!(text.status.success());
     assert!(String::from_utf8_lossy(&text.stdout).contains("final state"));

@@ -1,9 +1,10 @@
 //! Colliders and mass properties of fragments.
 //!
 //! Collision uses convex shapes (thesis 3.6; Müller, Chentanez and Kim 2013): one hull
-//! per fragment, or a V-HACD decomposition. Mass never comes from those shapes: it is the
-//! density times the fragment's exact volume, with the inertia of its closed mesh
-//! (thesis 5, against the thesis's bounding-box estimate).
+//! per fragment (decimated, [`Fragment::convex_hull`], or containing every vertex of the
+//! fragment exactly, [`Fragment::collider_hull`]), or a V-HACD decomposition. Mass never comes from those
+//! shapes: it is the density times the fragment's exact volume, with the inertia of its
+//! closed mesh (thesis 5, against the thesis's bounding-box estimate).
 
 use crate::material::ColliderKind;
 use rapier3d::math::{Matrix, Rotation, Vector};
@@ -18,6 +19,9 @@ pub(crate) fn fragment_shapes(
 ) -> Option<Vec<SharedShape>> {
     let hulls = match kind {
         ColliderKind::Hull { max_points } => vec![fragment.convex_hull(*max_points).ok()?],
+        ColliderKind::ContainingHull { max_points } => {
+            vec![fragment.collider_hull(*max_points).ok()?]
+        }
         ColliderKind::Decomposition(options) => fragment.convex_decomposition(options).ok()?,
     };
     let shapes: Vec<SharedShape> = hulls.iter().filter_map(hull_shape).collect();

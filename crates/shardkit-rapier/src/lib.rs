@@ -33,13 +33,17 @@
 mod budget;
 mod colliders;
 mod impacts;
+mod jobs;
 mod material;
 mod scenes;
 mod world;
 
 pub use budget::{Budgets, TinyFragments};
 pub use material::{Breakage, ColliderKind, DecalStyle, Material};
-pub use scenes::{run_scene, scene, Scene, SceneRun, SceneStep, SCENE_NAMES};
+pub use scenes::{
+    run_scene, run_scene_with_delay, scene, scene_with_delay, Scene, SceneRun, SceneStep,
+    SCENE_NAMES,
+};
 pub use world::{
     DamageStates, DestructionWorld, FractureReport, Motion, ObjectId, ObjectKind, ObjectView,
     StepReport, WorldError, WorldEvent, WorldOptions,

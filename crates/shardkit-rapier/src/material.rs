@@ -64,9 +64,21 @@ impl Breakage {
 /// How fragments collide.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ColliderKind {
-    /// One convex hull of at most this many points per fragment.
+    /// One convex hull of at most this many points per fragment: the exact hull of its
+    /// vertices, decimated to `max_points` of them when it has more, so it lies inside
+    /// the exact hull and can leave a fragment's vertices a little outside
+    /// ([`Fragment::convex_hull`]).
     Hull {
         /// Hull points (at least 4); more are decimated.
+        max_points: usize,
+    },
+    /// One convex hull per fragment, with at most `max_points` vertices, that contains
+    /// every vertex of the fragment exactly ([`Fragment::collider_hull`]): the exact
+    /// hull when it has that few vertices, otherwise a slightly larger polytope cut from
+    /// the exact hull's face planes, whose vertices are new points. Slower to build than
+    /// [`ColliderKind::Hull`] on fragments of many points.
+    ContainingHull {
+        /// Most hull vertices (below 4 counts as 4).
         max_points: usize,
     },
     /// A convex decomposition (V-HACD) per fragment: slower to build, tighter for

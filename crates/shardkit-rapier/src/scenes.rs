@@ -118,8 +118,18 @@ const IDENTITY: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
 /// # Errors
 /// [`WorldError::InvalidOption`] for an unknown name.
 pub fn scene(name: &str, seed: u64) -> Result<Scene, WorldError> {
+    scene_with_delay(name, seed, 0)
+}
+
+/// [`scene`] with fracture jobs swapped in `fracture_delay` steps after the hit
+/// ([`WorldOptions::fracture_delay`]; 0 is [`scene`]).
+///
+/// # Errors
+/// Those of [`scene`], and [`WorldError::InvalidOption`] for a delay over 3.
+pub fn scene_with_delay(name: &str, seed: u64, fracture_delay: u32) -> Result<Scene, WorldError> {
     let mut options = WorldOptions {
         seed,
+        fracture_delay,
         ..Default::default()
     };
     let mut script = Vec::new();
@@ -321,7 +331,20 @@ pub fn scene(name: &str, seed: u64) -> Result<Scene, WorldError> {
 /// # Errors
 /// Those of [`scene`].
 pub fn run_scene(name: &str, steps: u64, seed: u64) -> Result<SceneRun, WorldError> {
-    let mut s = scene(name, seed)?;
+    run_scene_with_delay(name, steps, seed, 0)
+}
+
+/// [`run_scene`] with fracture jobs ([`scene_with_delay`]).
+///
+/// # Errors
+/// Those of [`scene_with_delay`].
+pub fn run_scene_with_delay(
+    name: &str,
+    steps: u64,
+    seed: u64,
+    fracture_delay: u32,
+) -> Result<SceneRun, WorldError> {
+    let mut s = scene_with_delay(name, seed, fracture_delay)?;
     let mut out = Vec::with_capacity(steps as usize);
     for _ in 0..steps {
         let report = s.step();

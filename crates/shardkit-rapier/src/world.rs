@@ -6,13 +6,13 @@
 use crate::budget::{Budgets, TinyFragments};
 use crate::colliders::{fragment_mass, fragment_shapes};
 use crate::impacts::{Hit, HitCollector};
+use crate::jobs::{Outcome, Running, Work};
 use crate::material::{Breakage, Material};
 use rapier3d::math::{Pose, Rotation, Vector};
 use rapier3d::prelude::*;
 use shardkit::{
-    builtin, project_decal, CapOptions, CutPoint, Decal, DecalOptions, FractureError, Fragment,
-    GlassOptions, InvariantError, Mesh, Method, Normals, PlanarOptions, Sites, Solid,
-    VoronoiOptions,
+    builtin, project_decal, CapOptions, CutPoint, Decal, DecalOptions, Fragment, GlassOptions,
+    InvariantError, Mesh, Method, Normals, PlanarOptions, Sites, Solid, VoronoiOptions,
 };
 use std::collections::{BTreeMap, HashMap, VecDeque};
 use std::fmt;
@@ -87,6 +87,14 @@ pub struct WorldOptions {
     /// Fracture on several threads (the core's `parallel` feature must be on; the
     /// result is the same).
     pub parallel: bool,
+    /// Steps between a hit and the swap of the broken object for its fragments, 0 to 3.
+    /// With 0 the fracture is done in the step of the hit, which then carries its whole
+    /// cost. With 1 to 3 it is a job on the worker pool (with this crate's `parallel`
+    /// feature and `parallel` on; computed at once otherwise), and the object simulates on
+    /// whole until the fragments replace it, `fracture_delay` steps after the hit, at its
+    /// pose and velocity of that step. A step whose job is not done waits for it. The
+    /// result does not depend on threads: the same seed gives the same world.
+    pub fracture_delay: u32,
 }
 
 impl Default for WorldOptions {
@@ -97,6 +105,7 @@ impl Default for WorldOptions {
             budgets: Budgets::default(),
             seed: 0,
             parallel: true,
+            fracture_delay: 0,
         }
     }
 }
@@ -159,10 +168,22 @@ pub struct FractureReport {
 pub struct StepReport {
     /// The step's number, from 1.
     pub step: u64,
+    /// Milliseconds the step held the caller's thread: Rapier's step, the fractures
+    /// and swaps, any wait for a fracture job, and the budgets' removals.
+    pub frame_ms: f64,
     /// Milliseconds in Rapier's step.
     pub physics_ms: f64,
-    /// Milliseconds in fractures, colliders included.
+    /// Milliseconds in fractures on this thread, colliders included (jobs: the swap, and
+    /// the wait in `wait_ms`).
     pub fracture_ms: f64,
+    /// Milliseconds this step waited for fracture jobs not done when their step came.
+    pub wait_ms: f64,
+    /// The objects whose fracture jobs started in this step (with
+    /// [`WorldOptions::fracture_delay`] > 0); their fragments come `fracture_delay` steps
+    /// later, in [`StepReport::fractures`].
+    pub jobs_started: Vec<ObjectId>,
+    /// Fracture jobs still running after this step.
+    pub jobs_in_flight: usize,
     /// The fractures carried out.
     pub fractures: Vec<FractureReport>,
     /// Impacts still waiting for a fracture (over the per-step budget).
@@ -236,6 +257,17 @@ struct Pending {
     force: f32,
 }
 
+/// A fracture job in flight (see [`WorldOptions::fracture_delay`]).
+struct Job {
+    pending: Pending,
+    /// The piece it breaks: the job is dropped if the object no longer holds it.
+    piece: Arc<Fragment>,
+    material: Arc<Material>,
+    /// The step at whose end the fragments enter the world.
+    due: u64,
+    running: Running,
+}
+
 /// A read-only view of one object, for renderers and tests.
 pub struct ObjectView<'a> {
     /// Its id.
@@ -272,6 +304,7 @@ pub struct DestructionWorld {
     by_collider: HashMap<ColliderHandle, ObjectId>,
     next_id: u64,
     queue: VecDeque<Pending>,
+    jobs: Vec<Job>,
     options: WorldOptions,
     time: f64,
     steps: u64,
@@ -359,6 +392,11 @@ impl DestructionWorld {
         if !(options.dt.is_finite() && options.dt > 0.0) {
             return Err(WorldError::InvalidOption("dt must be finite and positive"));
         }
+        if options.fracture_delay > 3 {
+            return Err(WorldError::InvalidOption(
+                "fracture_delay must be 0 to 3 steps",
+            ));
+        }
         let mut physics = PhysicsWorld::new();
         physics.gravity = Vector::from_array(options.gravity);
         physics.integration_parameters.dt = options.dt;
@@ -369,6 +407,7 @@ impl DestructionWorld {
             by_collider: HashMap::new(),
             next_id: 1,
             queue: VecDeque::new(),
+            jobs: Vec::new(),
             options,
             time: 0.0,
             steps: 0,
@@ -757,8 +796,10 @@ impl DestructionWorld {
     }
 
     /// Advances the world by one step: Rapier's step, then the impacts' consequences
-    /// (decals, damage, fractures within the budget), then debris removal.
+    /// (decals, damage, fractures within the budget, or fracture jobs started and those
+    /// due swapped in), then debris removal.
     pub fn step(&mut self) -> StepReport {
+        let frame = Instant::now();
         self.steps += 1;
         let mut report = StepReport {
             step: self.steps,
@@ -771,22 +812,66 @@ impl DestructionWorld {
         let hits = self.hits.take();
         self.handle_hits(&hits);
         let t1 = Instant::now();
-        let mut done = 0;
-        while done < self.options.budgets.fractures_per_step {
-            let Some(p) = self.queue.pop_front() else {
-                break;
-            };
-            if let Some(r) = self.fracture_object(p, &mut report) {
-                report.culled_mass += r.culled_mass;
-                report.fractures.push(r);
-                done += 1;
+        self.finish_due_jobs(&mut report);
+        let budget = self.options.budgets.fractures_per_step;
+        if self.options.fracture_delay == 0 {
+            let mut done = 0;
+            while done < budget {
+                let Some(p) = self.queue.pop_front() else {
+                    break;
+                };
+                if let Some(r) = self.fracture_object(p, &mut report) {
+                    report.culled_mass += r.culled_mass;
+                    report.fractures.push(r);
+                    done += 1;
+                }
+            }
+        } else {
+            while report.jobs_started.len() < budget {
+                let Some(p) = self.queue.pop_front() else {
+                    break;
+                };
+                if let Some((work, piece)) = self.work_for(&p) {
+                    let material = work.material.clone();
+                    let pool = self.options.parallel;
+                    self.jobs.push(Job {
+                        pending: p,
+                        piece,
+                        material,
+                        due: self.steps + self.options.fracture_delay as u64,
+                        running: Running::start(work, pool),
+                    });
+                    report.jobs_started.push(p.object);
+                }
             }
         }
         report.fracture_ms = t1.elapsed().as_secs_f64() * 1e3;
         report.queued = self.queue.len();
+        report.jobs_in_flight = self.jobs.len();
         report.removed += self.remove_debris();
         self.count(&mut report);
+        report.frame_ms = frame.elapsed().as_secs_f64() * 1e3;
         report
+    }
+
+    /// Swaps in the fragments of the jobs due at this step, in the order they started.
+    fn finish_due_jobs(&mut self, report: &mut StepReport) {
+        if !self.jobs.iter().any(|j| j.due <= self.steps) {
+            return;
+        }
+        let steps = self.steps;
+        let (due, later): (Vec<Job>, Vec<Job>) = std::mem::take(&mut self.jobs)
+            .into_iter()
+            .partition(|j| j.due <= steps);
+        self.jobs = later;
+        for job in due {
+            let (outcome, waited) = job.running.finish();
+            report.wait_ms += waited;
+            if let Some(r) = self.apply(job.pending, &job.piece, job.material, outcome, report) {
+                report.culled_mass += r.culled_mass;
+                report.fractures.push(r);
+            }
+        }
     }
 
     fn count(&self, r: &mut StepReport) {
@@ -857,7 +942,8 @@ impl DestructionWorld {
                 o.damage = None;
             }
         }
-        if self.objects[&id].breakable(self.time) {
+        let in_flight = self.jobs.iter().any(|j| j.pending.object == id);
+        if !in_flight && self.objects[&id].breakable(self.time) {
             self.enqueue(Pending {
                 object: id,
                 point: h.point,
@@ -972,38 +1058,64 @@ impl DestructionWorld {
         })
     }
 
-    fn fracture_object(&mut self, p: Pending, report: &mut StepReport) -> Option<FractureReport> {
+    /// What a fracture of `p`'s object needs, owned (and the piece it breaks); `None`
+    /// when the object cannot break now.
+    fn work_for(&self, p: &Pending) -> Option<(Work, Arc<Fragment>)> {
         let o = self.objects.get(&p.object)?;
         let material = o.material.clone()?;
         if o.pieces.len() != 1 {
             return None;
         }
         let piece = o.pieces[0].clone();
+        let pose = *self.physics.bodies[o.body].position();
+        let local = pose.inverse_transform_point(p.point);
+        let method = match &material.breakage {
+            Breakage::Prefractured(_) => None,
+            _ => Some(self.method(&material, local, &piece)?),
+        };
+        let work = Work {
+            piece: piece.clone(),
+            material,
+            method,
+            parallel: self.options.parallel,
+        };
+        Some((work, piece))
+    }
+
+    /// Breaks `p`'s object in this step.
+    fn fracture_object(&mut self, p: Pending, report: &mut StepReport) -> Option<FractureReport> {
+        let (work, piece) = self.work_for(&p)?;
+        let material = work.material.clone();
+        let outcome = work.run();
+        self.apply(p, &piece, material, outcome, report)
+    }
+
+    /// Replaces `p`'s object by the fragments of `outcome`, at its pose and velocity of
+    /// this step; nothing if the object is gone or no longer holds `piece`.
+    fn apply(
+        &mut self,
+        p: Pending,
+        piece: &Arc<Fragment>,
+        material: Arc<Material>,
+        outcome: Outcome,
+        report: &mut StepReport,
+    ) -> Option<FractureReport> {
+        let o = self.objects.get(&p.object)?;
+        if o.pieces.len() != 1 || !Arc::ptr_eq(&o.pieces[0], piece) {
+            return None;
+        }
+        if outcome.refused {
+            report.refused += 1;
+            return None;
+        }
+        let (fragments, mut shapes) = outcome.broken?;
+        let fracture_ms = outcome.fracture_ms;
         let body = &self.physics.bodies[o.body];
         let pose = *body.position();
         let (v, w) = (body.linvel(), body.angvel());
         let com = body.center_of_mass();
         let parent_mass = o.mass;
         let local = pose.inverse_transform_point(p.point);
-        let t0 = Instant::now();
-        let fragments: Vec<Fragment> = match &material.breakage {
-            Breakage::Prefractured(f) if piece.depth == 0 => f.as_ref().clone(),
-            Breakage::Prefractured(_) => return None,
-            _ => {
-                let method = self.method(&material, local, &piece)?;
-                match piece.fracture(&method, &material.policy) {
-                    Ok(Some(f)) if f.len() > 1 => f,
-                    Ok(_) => return None,
-                    Err(FractureError::InvalidOptions(_))
-                    | Err(FractureError::Cut(_))
-                    | Err(FractureError::Voronoi(_)) => {
-                        report.refused += 1;
-                        return None;
-                    }
-                }
-            }
-        };
-        let fracture_ms = t0.elapsed().as_secs_f64() * 1e3;
         let t1 = Instant::now();
         // Tiny fragments, and which large sibling each merges into.
         let budgets = self.options.budgets;
@@ -1076,21 +1188,16 @@ impl DestructionWorld {
         let mut mass_after = 0.0;
         let mut momentum_after = [0.0f64; 3];
         let mut pieces_left = Vec::new();
-        let group_shapes = |g: &Vec<usize>| -> Vec<SharedShape> {
-            g.iter()
-                .filter_map(|&i| fragment_shapes(&fragments[i], &material.collider))
-                .flatten()
-                .collect()
-        };
-        #[cfg(feature = "parallel")]
-        let shapes_of: Vec<Vec<SharedShape>> = if self.options.parallel {
-            use rayon::prelude::*;
-            groups.par_iter().map(group_shapes).collect()
-        } else {
-            groups.iter().map(group_shapes).collect()
-        };
-        #[cfg(not(feature = "parallel"))]
-        let shapes_of: Vec<Vec<SharedShape>> = groups.iter().map(group_shapes).collect();
+        // Each fragment's shapes, made with it; a group takes its members'.
+        let shapes_of: Vec<Vec<SharedShape>> = groups
+            .iter()
+            .map(|g| {
+                g.iter()
+                    .filter_map(|&i| shapes[i].take())
+                    .flatten()
+                    .collect()
+            })
+            .collect();
         for ((g, weight), shapes) in groups.iter().zip(&weights).zip(shapes_of) {
             let mut mp = MassProperties::default();
             let mut mass = 0.0;
@@ -1150,7 +1257,7 @@ impl DestructionWorld {
             momentum_after,
             impulse_added: j.to_array().map(f64::from),
             fracture_ms,
-            collider_ms: t1.elapsed().as_secs_f64() * 1e3,
+            collider_ms: outcome.shape_ms + t1.elapsed().as_secs_f64() * 1e3,
         })
     }
 

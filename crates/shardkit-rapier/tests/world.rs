@@ -5,9 +5,9 @@
 use shardkit::{builtin, check_closed, fracture, plane_split, BreakPolicy, CutOptions, Method};
 use shardkit::{PlanarOptions, Plane, Solid};
 use shardkit_rapier::{
-    run_scene, scene, Breakage, Budgets, DamageStates, DecalStyle, DestructionWorld, Material,
-    Motion, ObjectId, ObjectKind, StepReport, TinyFragments, WorldError, WorldEvent, WorldOptions,
-    SCENE_NAMES,
+    run_scene, run_scene_with_delay, scene, scene_with_delay, Breakage, Budgets, ColliderKind,
+    DamageStates, DecalStyle, DestructionWorld, Material, Motion, ObjectId, ObjectKind, StepReport,
+    TinyFragments, WorldError, WorldEvent, WorldOptions, SCENE_NAMES,
 };
 use std::sync::Arc;
 
@@ -131,6 +131,121 @@ fn every_scene_stays_finite_above_the_floor_and_conserves_mass_and_momentum() {
         check_sane(&s.world, name, 0.06);
         assert!(fractures >= 1, "{name}: nothing broke in 4 s");
     }
+}
+
+/// Issue 14: with fracture jobs, the scenes keep every property above, and each object's
+/// fragments replace it exactly `fracture_delay` steps after its job started.
+#[test]
+fn fracture_jobs_keep_the_scenes_sane_and_swap_at_the_configured_step() {
+    for (name, delay) in [("bunny-drop", 1u64), ("wall-shot", 2), ("glass-pane", 3)] {
+        let mut s = scene_with_delay(name, 3, delay as u32).unwrap();
+        let mut started: Vec<(u64, ObjectId)> = Vec::new();
+        let mut swaps = 0;
+        for _ in 0..240 {
+            let r = s.step();
+            started.extend(r.jobs_started.iter().map(|&id| (r.step, id)));
+            for f in &r.fractures {
+                assert!(
+                    started.contains(&(r.step - delay, f.object)),
+                    "{name}: {:?} swapped at step {} without a job {delay} steps before",
+                    f.object,
+                    r.step
+                );
+                swaps += 1;
+            }
+            // Every job ends at its step: the ones in flight are those not yet due.
+            let due_later = started
+                .iter()
+                .filter(|&&(at, _)| at + delay > r.step)
+                .count();
+            assert_eq!(r.jobs_in_flight, due_later, "{name}: step {}", r.step);
+            check_fracture_conserves(&r, name);
+            check_sane(&s.world, name, 0.25);
+        }
+        check_sane(&s.world, name, 0.06);
+        assert!(swaps >= 1, "{name}: nothing broke in 4 s");
+    }
+}
+
+/// Issue 14: a job's result does not depend on the threads that computed it, nor on
+/// whether the step had to wait for it; and a delay changes the world only by when the
+/// fragments come.
+#[test]
+fn fracture_jobs_give_the_same_world_on_one_two_and_four_threads() {
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| run_scene_with_delay("wall-shot", 150, 5, 2).unwrap())
+    };
+    let one = run(1);
+    let fractures: usize = one.steps.iter().map(|s| s.report.fractures.len()).sum();
+    assert!(fractures >= 1);
+    for threads in [2, 4] {
+        assert_eq!(run(threads).hash, one.hash, "{threads} threads");
+    }
+    assert_ne!(run_scene("wall-shot", 150, 5).unwrap().hash, one.hash);
+}
+
+/// Issue 13: fragments with containing hulls (every vertex of a fragment inside its
+/// collider, at most 32 vertices) break, fall and come to rest above the floor.
+#[test]
+fn containing_hull_colliders_hold_the_fragments_above_the_floor() {
+    let mut w = world(Budgets::default());
+    let material = Material {
+        density: 500.0,
+        strength: 1e9,
+        breakage: Breakage::Voronoi {
+            pieces: 12,
+            radius: 0.5,
+            falloff: 0.0,
+        },
+        collider: ColliderKind::ContainingHull { max_points: 32 },
+        ..Default::default()
+    };
+    // The built-in bunny, about 0.5 m tall, standing 0.2 m above the floor.
+    let small = builtin::bunny().map_positions(|p| p.map(|c| c * 0.05));
+    let bunny = Solid::new(small.unwrap()).unwrap();
+    let id = w
+        .add_destructible(bunny, [0.0, 0.2, 0.0], IDENTITY, Motion::Dynamic, material)
+        .unwrap();
+    let c = w.object(id).unwrap().center_of_mass;
+    w.break_at(id, c, [0.0; 3]).unwrap();
+    let r = w.step();
+    assert_eq!(r.fractures.len(), 1, "the bunny did not break");
+    check_fracture_conserves(&r, "containing hulls");
+    assert!(r.fractures[0].fragments.len() >= 6);
+    for _ in 0..240 {
+        w.step();
+        check_sane(&w, "containing hulls", 0.25);
+    }
+    check_sane(&w, "containing hulls", 0.06);
+}
+
+/// Issue 14: a job whose object is removed before its step leaves nothing behind.
+#[test]
+fn a_fracture_job_of_a_removed_object_is_dropped() {
+    let mut s = scene_with_delay("wall-shot", 3, 3).unwrap();
+    let mut removed = None;
+    for _ in 0..240 {
+        let r = s.step();
+        if removed.is_none() {
+            if let Some(&id) = r.jobs_started.first() {
+                s.world.remove(id).unwrap();
+                removed = Some((id, r.step));
+            }
+        }
+        for f in &r.fractures {
+            assert_ne!(
+                Some(f.object),
+                removed.map(|r| r.0),
+                "a removed object broke"
+            );
+        }
+        check_sane(&s.world, "wall-shot", 0.25);
+    }
+    assert!(removed.is_some(), "no job started");
 }
 
 #[test]

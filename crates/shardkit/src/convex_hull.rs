@@ -45,7 +45,9 @@ use std::fmt;
 /// A closed convex polytope: outward-oriented triangles over its vertices.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ConvexHull {
-    /// The vertices, each one of the input points, in the inputs' order.
+    /// The vertices: input points in the inputs' order, except for a
+    /// [`crate::containing_hull`] with fewer vertices than the exact hull, whose vertices
+    /// are new points.
     pub points: Vec<[f32; 3]>,
     /// Triangles over `points`, counter-clockwise seen from outside (coplanar neighbours
     /// possible, for example two per face of a box).
@@ -163,19 +165,23 @@ impl Default for DecompositionOptions {
 /// `max_points >= mesh.point_count()` never decimates. A decimated hull lies inside the
 /// exact one and may leave vertices out. Same input, same output, bit for bit.
 pub fn convex_hull(mesh: &Mesh, max_points: usize) -> Result<ConvexHull, HullError> {
-    // One position per point, in point order: the point ids are numbered densely.
+    hull_of_distinct(&mesh_points(mesh), max_points)
+}
+
+/// One position per point of `mesh` ([`Mesh::point_count`]), in point order.
+pub(crate) fn mesh_points(mesh: &Mesh) -> Vec<[f32; 3]> {
+    // The point ids are numbered densely.
     let mut first = vec![u32::MAX; mesh.point_count()];
     for (v, &p) in mesh.point_ids().iter().enumerate() {
         if first[p as usize] == u32::MAX {
             first[p as usize] = v as u32;
         }
     }
-    let points: Vec<[f32; 3]> = first
+    first
         .iter()
         .filter(|&&v| v != u32::MAX)
         .map(|&v| mesh.positions()[v as usize])
-        .collect();
-    hull_of_distinct(&points, max_points)
+        .collect()
 }
 
 /// The convex hull of `points`, without decimation: it contains every point exactly.
@@ -335,17 +341,17 @@ const DIRECTIONS: [[f64; 3]; 26] = [
 ];
 
 #[inline]
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+pub(crate) fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
 
 #[inline]
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+pub(crate) fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 #[inline]
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+pub(crate) fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [
         a[1] * b[2] - a[2] * b[1],
         a[2] * b[0] - a[0] * b[2],
@@ -369,7 +375,7 @@ fn argmax(n: usize, key: impl Fn(usize) -> f64) -> usize {
 
 /// Four affinely independent points, with `orient3d(t[0], t[1], t[2], t[3])` negative,
 /// chosen far apart (rounded measures), confirmed exactly; `Err(Flat)` if there are none.
-fn initial_tetrahedron(p: &[[f64; 3]]) -> Result<[usize; 4], HullError> {
+pub(crate) fn initial_tetrahedron(p: &[[f64; 3]]) -> Result<[usize; 4], HullError> {
     let n = p.len();
     let a = argmax(n, |i| -p[i][0]);
     let b = argmax(n, |i| dot(sub(p[i], p[a]), sub(p[i], p[a])));
@@ -800,16 +806,23 @@ fn verify_hull(p: &[[f64; 3]], tris: &[[u32; 3]], ids: &[usize], o: [f64; 3]) ->
 }
 
 /// The vertices of `tris`, in increasing order.
-fn hull_vertices(tris: &[[u32; 3]]) -> Vec<usize> {
-    let mut v: Vec<usize> = tris.iter().flatten().map(|&i| i as usize).collect();
-    v.sort_unstable();
-    v.dedup();
-    v
+pub(crate) fn hull_vertices(tris: &[[u32; 3]]) -> Vec<usize> {
+    let n = tris
+        .iter()
+        .flatten()
+        .map(|&i| i as usize + 1)
+        .max()
+        .unwrap_or(0);
+    let mut used = vec![false; n];
+    for &i in tris.iter().flatten() {
+        used[i as usize] = true;
+    }
+    (0..n).filter(|&i| used[i]).collect()
 }
 
 /// Packs triangles over indices into `pf` as a [`ConvexHull`], with the vertices in
 /// increasing index order and the triangles as they come.
-fn pack(pf: &[[f32; 3]], tris: &[[u32; 3]]) -> ConvexHull {
+pub(crate) fn pack(pf: &[[f32; 3]], tris: &[[u32; 3]]) -> ConvexHull {
     let verts = hull_vertices(tris);
     let mut remap = vec![u32::MAX; pf.len()];
     for (n, &v) in verts.iter().enumerate() {

@@ -47,14 +47,25 @@ impl Fragment {
         self.solid.mesh()
     }
 
-    /// Its convex hull for collision, from at most `max_points` of its points (see
-    /// [`crate::convex_hull`]).
+    /// Its convex hull from at most `max_points` of its points (see
+    /// [`crate::convex_hull`]): inside the exact hull, so it can leave vertices out;
+    /// [`Fragment::collider_hull`] contains them all.
     ///
     /// # Errors
     /// [`crate::HullError`] when the hull cannot be built.
     #[cfg(feature = "hulls")]
     pub fn convex_hull(&self, max_points: usize) -> Result<crate::ConvexHull, crate::HullError> {
         crate::convex_hull(self.mesh(), max_points)
+    }
+
+    /// Its collision hull: at most `max_points` vertices (at least 4), containing every
+    /// vertex of the fragment exactly (see [`crate::containing_hull`]).
+    ///
+    /// # Errors
+    /// [`crate::HullError`] when the fragment bounds no volume.
+    #[cfg(feature = "hulls")]
+    pub fn collider_hull(&self, max_points: usize) -> Result<crate::ConvexHull, crate::HullError> {
+        crate::containing_hull(self.mesh(), max_points)
     }
 
     /// Convex parts approximating a concave fragment (V-HACD, see
@@ -162,7 +173,9 @@ impl Lineage {
         depth: 0,
     };
 
-    /// Closed meshes made by a fracture, as fragments of this lineage.
+    /// Closed meshes made by a fracture, as fragments of this lineage (their mass
+    /// properties on several threads when `parallel` and the crate's `parallel` feature
+    /// are on; the result is the same).
     ///
     /// # Errors
     /// [`CutError::SelfIntersecting`] (in [`FractureError::Cut`]) where a fragment bounds
@@ -170,30 +183,43 @@ impl Lineage {
     /// piece (issue 7, found by fuzzing); one that does not never does. Only fragments
     /// whose volume is under a millionth of their bounds' are checked exactly, so the
     /// check costs nothing on the others.
-    pub fn fragments(self, meshes: Vec<Mesh>) -> Result<Vec<Fragment>, FractureError> {
-        meshes
-            .into_iter()
-            .enumerate()
-            .map(|(i, m)| {
-                let mass = mass_properties(&m);
-                let (lo, hi) = m.bounds();
-                let bounds: f64 = (0..3).map(|k| hi[k] as f64 - lo[k] as f64).product();
-                if !(mass.volume > 1e-6 * bounds && mass.volume > 0.0)
-                    && (mass.volume <= 0.0 || crate::invariants::check_outward(&m).is_err())
-                {
-                    return Err(FractureError::Cut(CutError::SelfIntersecting {
-                        near: mass.centroid,
-                    }));
-                }
-                Ok(Fragment {
-                    mass,
-                    solid: Solid::trusted(m),
-                    id: child_id(self.id, i),
-                    parent: self.id,
-                    depth: self.depth + 1,
-                })
-            })
-            .collect()
+    pub fn fragments(
+        self,
+        meshes: Vec<Mesh>,
+        parallel: bool,
+    ) -> Result<Vec<Fragment>, FractureError> {
+        let one = |(i, m): (usize, Mesh)| self.fragment(i, m);
+        #[cfg(feature = "parallel")]
+        if parallel && meshes.len() > 1 {
+            use rayon::prelude::*;
+            // Every result first, then the first error in order: the same as serial.
+            let all: Vec<_> = meshes.into_par_iter().enumerate().map(one).collect();
+            return all.into_iter().collect();
+        }
+        #[cfg(not(feature = "parallel"))]
+        let _ = parallel;
+        meshes.into_iter().enumerate().map(one).collect()
+    }
+
+    /// Fragment `i` of this lineage: `mesh` with its mass properties.
+    fn fragment(self, i: usize, m: Mesh) -> Result<Fragment, FractureError> {
+        let mass = mass_properties(&m);
+        let (lo, hi) = m.bounds();
+        let bounds: f64 = (0..3).map(|k| hi[k] as f64 - lo[k] as f64).product();
+        if !(mass.volume > 1e-6 * bounds && mass.volume > 0.0)
+            && (mass.volume <= 0.0 || crate::invariants::check_outward(&m).is_err())
+        {
+            return Err(FractureError::Cut(CutError::SelfIntersecting {
+                near: mass.centroid,
+            }));
+        }
+        Ok(Fragment {
+            mass,
+            solid: Solid::trusted(m),
+            id: child_id(self.id, i),
+            parent: self.id,
+            depth: self.depth + 1,
+        })
     }
 
     /// The lineage of a fragment, for its own fragments.

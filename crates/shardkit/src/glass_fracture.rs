@@ -264,5 +264,5 @@ pub(crate) fn glass_fragments(
     let sites = glass_sites(solid.mesh(), pattern, options)?;
     let inside = PointInMesh::new(solid.mesh());
     let meshes = voronoi_pieces(solid.mesh(), &sites, inside, options.caps, options.parallel)?;
-    lineage.fragments(meshes)
+    lineage.fragments(meshes, options.parallel)
 }

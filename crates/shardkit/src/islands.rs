@@ -70,7 +70,11 @@ fn triangle_roots(mesh: &Mesh) -> UnionFind {
 /// their first triangle), and the number of components. Triangles are connected when
 /// they share a point.
 pub fn triangle_components(mesh: &Mesh) -> (Vec<u32>, usize) {
-    let uf = triangle_roots(mesh);
+    components_of(mesh, &triangle_roots(mesh))
+}
+
+/// [`triangle_components`] from the flattened union-find of the mesh's points.
+fn components_of(mesh: &Mesh, uf: &UnionFind) -> (Vec<u32>, usize) {
     let mut label = vec![u32::MAX; mesh.point_count()];
     let mut count = 0u32;
     let comp = mesh
@@ -88,9 +92,9 @@ pub fn triangle_components(mesh: &Mesh) -> (Vec<u32>, usize) {
     (comp, count as usize)
 }
 
-/// Whether all triangles form one component (cheaper than counting them).
-fn connected(mesh: &Mesh) -> bool {
-    let uf = triangle_roots(mesh);
+/// Whether all triangles form one component, from the flattened union-find of the mesh's
+/// points (cheaper than counting them).
+fn connected(mesh: &Mesh, uf: &UnionFind) -> bool {
     let root = |t: &[u32; 3]| uf.parent[mesh.points[t[0] as usize] as usize];
     match mesh.triangles.first() {
         Some(first) => {
@@ -144,10 +148,11 @@ pub fn split_solids(mesh: &Mesh) -> Vec<Mesh> {
 
 /// [`split_solids`] that takes the mesh, so a connected one is not copied.
 pub(crate) fn into_solids(mesh: Mesh) -> Vec<Mesh> {
-    if connected(&mesh) {
+    let uf = triangle_roots(&mesh);
+    if connected(&mesh, &uf) {
         return vec![mesh];
     }
-    let (comp, count) = triangle_components(&mesh);
+    let (comp, count) = components_of(&mesh, &uf);
     parts(&mesh, &solid_groups(&mesh, &comp, count))
 }
 

@@ -35,6 +35,8 @@
 
 mod cdt;
 #[cfg(feature = "hulls")]
+mod containing_hull;
+#[cfg(feature = "hulls")]
 mod convex_hull;
 mod decal;
 mod fracture;
@@ -51,6 +53,8 @@ mod plane;
 mod plane_split;
 mod point_in_mesh;
 mod predicates;
+#[cfg(feature = "hulls")]
+mod quickhull;
 mod repair;
 mod self_intersections;
 mod solid;
@@ -61,6 +65,8 @@ mod weld;
 pub mod builtin;
 
 pub use cdt::{delaunay, triangulate_constrained, CdtError};
+#[cfg(feature = "hulls")]
+pub use containing_hull::{containing_hull, containing_hull_of_points};
 #[cfg(feature = "hulls")]
 pub use convex_hull::{
     convex_decomposition, convex_hull, convex_hull_of_points, ConvexHull, DecompositionOptions,

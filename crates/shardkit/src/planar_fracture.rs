@@ -286,5 +286,5 @@ pub(crate) fn planar_fragments(
     let mut all: Vec<Piece> = done;
     all.extend(queue);
     all.sort_by_key(|p| p.id);
-    lineage.fragments(all.into_iter().map(|p| p.mesh).collect())
+    lineage.fragments(all.into_iter().map(|p| p.mesh).collect(), options.parallel)
 }

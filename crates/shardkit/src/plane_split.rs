@@ -431,28 +431,35 @@ struct SideBuilder {
 }
 
 impl SideBuilder {
-    /// The side holding the input vertices on side `own` (-1 below, 1 above) or on the
-    /// plane, with room for triangles in proportion to the vertices it holds.
-    fn new(mesh: &Mesh, vs: &[i8], own: i8) -> SideBuilder {
-        let mut remap = vec![0u32; mesh.positions.len()];
-        let mut held: Vec<u32> = Vec::with_capacity(mesh.positions.len());
+    /// Both sides from one pass over the vertices: below holds the vertices below or on
+    /// the plane, above those above or on it, in input order. Room for triangles is made
+    /// by `assign`.
+    fn pair(mesh: &Mesh, vs: &[i8]) -> (SideBuilder, SideBuilder) {
+        let n = vs.len();
+        let (mut rb, mut ra) = (vec![0u32; n], vec![0u32; n]);
+        // One slot more than the count, so that the branch-free writes stay in bounds.
+        let (mut hb, mut ha) = (vec![0u32; n + 1], vec![0u32; n + 1]);
+        let (mut nb, mut na) = (0usize, 0usize);
         for (v, &s) in vs.iter().enumerate() {
-            if s == own || s == 0 {
-                remap[v] = held.len() as u32;
-                held.push(v as u32);
-            }
+            rb[v] = nb as u32;
+            hb[nb] = v as u32;
+            nb += (s <= 0) as usize;
+            ra[v] = na as u32;
+            ha[na] = v as u32;
+            na += (s >= 0) as usize;
         }
-        let n = mesh.triangles.len();
-        let triangles = n * held.len() / vs.len().max(1) + n / 8 + 256;
-        SideBuilder {
-            parts: MeshParts::with_capacity(mesh, 0, triangles),
+        hb.truncate(nb);
+        ha.truncate(na);
+        let side = |remap: Vec<u32>, held: Vec<u32>| SideBuilder {
+            parts: MeshParts::with_capacity(mesh, 0, 0),
             remap,
             cut_base: held.len() as u32,
             held,
             point_remap: vec![u32::MAX; mesh.point_count as usize],
             segments: Vec::new(),
             flat: None,
-        }
+        };
+        (side(rb, hb), side(ra, ha))
     }
 
     /// Gathers the held input vertices, then appends every cut vertex (from `cut_base`
@@ -581,8 +588,15 @@ fn coplanar_goes_below(mesh: &Mesh, plane: &Plane, tri: [u32; 3]) -> bool {
 /// the plane into the side it bounds), recording on-plane edges as cap segments. Returns
 /// both sides and the straddling triangles.
 fn assign(mesh: &Mesh, plane: &Plane, vs: &[i8]) -> (SideBuilder, SideBuilder, Vec<u32>) {
-    let mut below = SideBuilder::new(mesh, vs, -1);
-    let mut above = SideBuilder::new(mesh, vs, 1);
+    let (mut below, mut above) = SideBuilder::pair(mesh, vs);
+    // Room for triangles in proportion to the vertices each side holds, plus the parts
+    // of straddling triangles and the cap.
+    let n = mesh.triangles.len();
+    for side in [&mut below, &mut above] {
+        let room = n * side.held.len() / vs.len().max(1) + n / 8 + 256;
+        side.parts.triangles.reserve_exact(room);
+        side.parts.materials.reserve_exact(room);
+    }
     let mut crossing = Vec::new();
     // Triangles touching the plane (on-plane vertices), handled after the fast loop.
     let mut touching = Vec::new();

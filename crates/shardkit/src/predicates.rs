@@ -64,8 +64,29 @@ fn c3(p: [f64; 3]) -> Coord3D<f64> {
 /// `Positive` when `a, b, c` turn counter-clockwise (c on the left), exact.
 #[inline]
 pub fn orient2d(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> Sign {
-    Sign::of(robust::orient2d(c2(a), c2(b), c2(c)))
+    // Shewchuk's first stage, inline: the rounded determinant where its error bound
+    // decides the sign, the adaptive exact evaluation otherwise.
+    let left = (a[0] - c[0]) * (b[1] - c[1]);
+    let right = (a[1] - c[1]) * (b[0] - c[0]);
+    let det = left - right;
+    let bound = CCW_BOUND_A * (left.abs() + right.abs());
+    if det > bound {
+        Sign::Positive
+    } else if -det > bound {
+        Sign::Negative
+    } else {
+        Sign::of(robust::orient2d(c2(a), c2(b), c2(c)))
+    }
 }
+
+/// Half an ulp of 1, Shewchuk's ε.
+const EPS: f64 = f64::EPSILON * 0.5;
+/// Shewchuk's error bound of the rounded [`orient2d`] determinant, per unit of
+/// `|left| + |right|`.
+const CCW_BOUND_A: f64 = (3.0 + 16.0 * EPS) * EPS;
+/// Shewchuk's error bound of the rounded [`incircle`] determinant, per unit of its
+/// permanent.
+const ICC_BOUND_A: f64 = (10.0 + 96.0 * EPS) * EPS;
 
 /// Side of `d` relative to the plane through `a, b, c`: `Positive` when `d` lies on the
 /// side that `(b − a) × (c − a)` points to, exact.
@@ -123,6 +144,32 @@ impl PlaneSide {
         (d > err) as i8 - (d < -err) as i8 + 2 * (d.abs() <= err) as i8
     }
 
+    /// Whether `p` lies strictly on the positive side, exactly, and the rounded value
+    /// whose sign the filter tests (`|n|` times the signed distance from the plane, for
+    /// ranking points only).
+    #[inline]
+    #[cfg_attr(not(feature = "hulls"), allow(dead_code))]
+    pub fn above(&self, p: [f64; 3]) -> (bool, f64) {
+        let q = [p[0] - self.a[0], p[1] - self.a[1], p[2] - self.a[2]];
+        let d = self.n[0] * q[0] + self.n[1] * q[1] + self.n[2] * q[2];
+        let err =
+            self.bound[0] * q[0].abs() + self.bound[1] * q[1].abs() + self.bound[2] * q[2].abs();
+        if d > err {
+            (true, d)
+        } else if d < -err {
+            (false, d)
+        } else {
+            (orient3d(self.a, self.b, self.c, p) == Sign::Positive, d)
+        }
+    }
+
+    /// `|n|`, the length of the rounded normal `(b − a) × (c − a)`.
+    #[inline]
+    #[cfg_attr(not(feature = "hulls"), allow(dead_code))]
+    pub fn normal_length(&self) -> f64 {
+        (self.n[0] * self.n[0] + self.n[1] * self.n[1] + self.n[2] * self.n[2]).sqrt()
+    }
+
     /// The sign of [`orient3d`]`(a, b, c, p)`, exact.
     #[inline]
     pub fn side(&self, p: [f64; 3]) -> Sign {
@@ -138,7 +185,28 @@ impl PlaneSide {
 /// triangle `a, b, c`, `Zero` when on it, exact.
 #[inline]
 pub fn incircle(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> Sign {
-    Sign::of(robust::incircle(c2(a), c2(b), c2(c), c2(d)))
+    // Shewchuk's first stage, inline, as in `orient2d`.
+    let (adx, ady) = (a[0] - d[0], a[1] - d[1]);
+    let (bdx, bdy) = (b[0] - d[0], b[1] - d[1]);
+    let (cdx, cdy) = (c[0] - d[0], c[1] - d[1]);
+    let (bdxcdy, cdxbdy) = (bdx * cdy, cdx * bdy);
+    let (cdxady, adxcdy) = (cdx * ady, adx * cdy);
+    let (adxbdy, bdxady) = (adx * bdy, bdx * ady);
+    let alift = adx * adx + ady * ady;
+    let blift = bdx * bdx + bdy * bdy;
+    let clift = cdx * cdx + cdy * cdy;
+    let det = alift * (bdxcdy - cdxbdy) + blift * (cdxady - adxcdy) + clift * (adxbdy - bdxady);
+    let permanent = (bdxcdy.abs() + cdxbdy.abs()) * alift
+        + (cdxady.abs() + adxcdy.abs()) * blift
+        + (adxbdy.abs() + bdxady.abs()) * clift;
+    let bound = ICC_BOUND_A * permanent;
+    if det > bound {
+        Sign::Positive
+    } else if -det > bound {
+        Sign::Negative
+    } else {
+        Sign::of(robust::incircle(c2(a), c2(b), c2(c), c2(d)))
+    }
 }
 
 /// Whether the segments `a–b` and `c–d` cross properly: their interiors meet in exactly
@@ -224,6 +292,53 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn inline_filters_agree_with_the_adaptive_predicates() {
+        // Random points, and points made nearly degenerate (on a line, on a circle), at
+        // scales from 1e-6 to 1e6: the inline first stage must give robust's sign.
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        let mut r = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let exact2 =
+            |a: [f64; 2], b: [f64; 2], c: [f64; 2]| Sign::of(robust::orient2d(c2(a), c2(b), c2(c)));
+        let exact_circle = |a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]| {
+            Sign::of(robust::incircle(c2(a), c2(b), c2(c), c2(d)))
+        };
+        let mut undecided = 0;
+        for scale in [1e-6, 1.0, 1e6] {
+            for _ in 0..20_000 {
+                let p = |r: &mut dyn FnMut() -> f64| [r() * scale, r() * scale];
+                let (a, b) = (p(&mut r), p(&mut r));
+                let t = r();
+                let on_line = [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
+                let c = p(&mut r);
+                for q in [c, on_line, a] {
+                    let e = exact2(a, b, q);
+                    undecided += (e == Sign::Zero) as usize;
+                    assert_eq!(orient2d(a, b, q), e, "orient2d {a:?} {b:?} {q:?}");
+                }
+                // A point on (or a rounding error off) the circle of three others.
+                let (ang, rad) = (r() * std::f64::consts::TAU, scale * 0.3);
+                let circle = |u: f64| [rad * u.cos(), rad * u.sin()];
+                let (ca, cb, cc) = (circle(ang), circle(ang + 2.0), circle(ang + 4.0));
+                for d in [circle(ang + 1.0), c, ca] {
+                    assert_eq!(
+                        incircle(ca, cb, cc, d),
+                        exact_circle(ca, cb, cc, d),
+                        "incircle {ca:?} {cb:?} {cc:?} {d:?}"
+                    );
+                    assert_eq!(incircle(a, b, c, d), exact_circle(a, b, c, d));
+                }
+            }
+        }
+        // The degenerate cases were reached, so the exact fallback ran.
+        assert!(undecided > 1000, "{undecided}");
     }
 
     #[test]

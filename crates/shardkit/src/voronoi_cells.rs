@@ -856,7 +856,7 @@ struct Run {
 }
 
 /// The box as faces over corners `v = x + 2y + 4z` (bits: upper side on that axis).
-const BOX_FACES: [[u32; 4]; 6] = [
+pub(crate) const BOX_FACES: [[u32; 4]; 6] = [
     [0, 4, 6, 2],
     [1, 3, 7, 5],
     [0, 1, 5, 4],

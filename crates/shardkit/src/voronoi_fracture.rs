@@ -235,7 +235,7 @@ pub(crate) fn voronoi_fragments(
             near: sites[0],
         }));
     }
-    lineage.fragments(meshes)
+    lineage.fragments(meshes, options.parallel)
 }
 
 /// One cell, as the clipping needs it.
