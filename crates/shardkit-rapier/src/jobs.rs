@@ -37,6 +37,9 @@ pub(crate) struct Work {
     /// The core's method (`None` for a swap to fragments made ahead of time).
     pub method: Option<Method>,
     pub parallel: bool,
+    /// Fragments under this volume are culled when they enter the world: they get no
+    /// shapes (0 when none is culled).
+    pub cull_below: f64,
 }
 
 impl Work {
@@ -71,7 +74,12 @@ impl Work {
         };
         let t1 = Instant::now();
         let collider = &self.material.collider;
-        let shapes_of = |f: &Fragment| fragment_shapes(f, collider);
+        let cull_below = self.cull_below;
+        let shapes_of = |f: &Fragment| {
+            (f.mass.volume >= cull_below)
+                .then(|| fragment_shapes(f, collider))
+                .flatten()
+        };
         #[cfg(feature = "parallel")]
         let shapes: Vec<Option<Vec<SharedShape>>> = if self.parallel {
             use rayon::prelude::*;

@@ -1073,11 +1073,18 @@ impl DestructionWorld {
             Breakage::Prefractured(_) => None,
             _ => Some(self.method(&material, local, &piece)?),
         };
+        let budgets = self.options.budgets;
+        let cull_below = if budgets.tiny == TinyFragments::Cull {
+            piece.mass.volume * budgets.tiny_volume
+        } else {
+            0.0
+        };
         let work = Work {
             piece: piece.clone(),
             material,
             method,
             parallel: self.options.parallel,
+            cull_below,
         };
         Some((work, piece))
     }

@@ -29,8 +29,8 @@
 //! Measured, see [`containing_hull`].
 
 use crate::convex_hull::{
-    convex_hull_of_points, cross, dot, hull_vertices, initial_tetrahedron, mesh_points, pack, sub,
-    ConvexHull, HullError,
+    checked_points, convex_hull_of_points, cross, dot, hull_vertices, initial_tetrahedron,
+    mesh_points, pack, sub, ConvexHull, HullError,
 };
 use crate::mesh::{weld_points, Mesh};
 use crate::predicates::{self, PlaneSide, Sign};
@@ -72,16 +72,7 @@ pub fn containing_hull_of_points(
     points: &[[f32; 3]],
     max_points: usize,
 ) -> Result<ConvexHull, HullError> {
-    if points.is_empty() {
-        return Err(HullError::Empty);
-    }
-    if let Some(i) = points.iter().position(|p| p.iter().any(|c| !c.is_finite())) {
-        return Err(HullError::NonFinite { point: i });
-    }
-    if points.len() >= NONE as usize {
-        return Err(HullError::InvalidOption { option: "points" });
-    }
-    let p: Vec<[f64; 3]> = points.iter().map(|q| q.map(f64::from)).collect();
+    let p = checked_points(points)?;
     let t = initial_tetrahedron(&p)?;
     let (pf, tris, adjacent) = match quickhull(&p, t) {
         Some(h) => (points.to_vec(), h.triangles, Some(h.adjacent)),

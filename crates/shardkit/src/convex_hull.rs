@@ -850,7 +850,9 @@ fn hull_of_distinct(pf: &[[f32; 3]], max_points: usize) -> Result<ConvexHull, Hu
     hull_with_path(pf, max_points).map(|(h, _)| h)
 }
 
-fn hull_with_path(pf: &[[f32; 3]], max_points: usize) -> Result<(ConvexHull, HullPath), HullError> {
+/// The points in `f64`, once they are checked to be a hull's input: some, all finite,
+/// and few enough for `u32` ids.
+pub(crate) fn checked_points(pf: &[[f32; 3]]) -> Result<Vec<[f64; 3]>, HullError> {
     if pf.is_empty() {
         return Err(HullError::Empty);
     }
@@ -860,7 +862,11 @@ fn hull_with_path(pf: &[[f32; 3]], max_points: usize) -> Result<(ConvexHull, Hul
     if pf.len() >= NONE as usize {
         return Err(HullError::InvalidOption { option: "points" });
     }
-    let p: Vec<[f64; 3]> = pf.iter().map(|&q| to_f64(q)).collect();
+    Ok(pf.iter().map(|&q| to_f64(q)).collect())
+}
+
+fn hull_with_path(pf: &[[f32; 3]], max_points: usize) -> Result<(ConvexHull, HullPath), HullError> {
+    let p = checked_points(pf)?;
     let t = initial_tetrahedron(&p)?;
     let extremes = extreme_points(&p);
     let budget = max_points.max(4);
