@@ -3,9 +3,11 @@
 #   1. scripts/setup-web.sh without chromium (wasm32 target, wasm-bindgen-cli by
 #      `cargo install`, `npm ci` at the same time; each step only when its result is
 #      missing);
-#   2. scripts/build-web.sh with the fast wasm profile, release-wasm-fast (the wasm into
+#   2. scripts/build-web.sh with the package's profile, release-wasm (the wasm into
 #      web/shardkit/wasm; the pre-fractured GLB made in Node into
-#      web/demo/public/generated); the npm package's tests use the full-LTO release-wasm;
+#      web/demo/public/generated), the one the tests use, so that scripts/test.sh and this
+#      script share one build; WASM_PROFILE=release-wasm-fast builds without LTO, which
+#      is quicker only where there are many cores (on 2 cores both take 2.5 minutes);
 #   3. Vite's build of web/demo into web/demo/dist (skipped when nothing changed);
 #   4. `vite preview` of that build at http://127.0.0.1:$PORT/ (PORT defaults to 5173),
 #      whose address is the last line it prints; Ctrl-C stops it.
@@ -14,7 +16,7 @@
 # With --check it serves the build, fetches the page and its assets over HTTP
 # (web/demo/scripts/check-served.mjs), prints the address, stops the server and exits 0
 # (1 if anything failed): for CI, since a server never ends.
-# Environment: PORT, WASM_PROFILE (default release-wasm-fast), CARGO_TARGET_DIR.
+# Environment: PORT, WASM_PROFILE (default release-wasm), CARGO_TARGET_DIR.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 root="$PWD"
@@ -27,7 +29,7 @@ esac
 port="${PORT:-5173}"
 url="http://127.0.0.1:$port/"
 vite="$root/web/demo/node_modules/vite/bin/vite.js"
-export WASM_PROFILE="${WASM_PROFILE:-release-wasm-fast}"
+export WASM_PROFILE="${WASM_PROFILE:-release-wasm}"
 target_dir="${CARGO_TARGET_DIR:-$root/target}"
 timings="$target_dir/demo-stages.tsv"
 mkdir -p "$target_dir"

@@ -27,7 +27,8 @@ if ! rustup toolchain list | grep -q '^nightly'; then
 fi
 if ! cargo fuzz --version >/dev/null 2>&1; then
   # --locked is left out: a locked dependency of cargo-fuzz may not be served here.
-  cargo install cargo-fuzz --version 0.13.1
+  # Unoptimised: it only drives cargo, and builds in half the time.
+  CARGO_PROFILE_RELEASE_OPT_LEVEL=0 cargo install cargo-fuzz --version 0.13.1
 fi
 
 cd fuzz

@@ -44,14 +44,14 @@ if [ "$(wasm-bindgen --version 2>/dev/null || true)" != "wasm-bindgen $bindgen_v
   say "cargo install wasm-bindgen-cli $bindgen_version (a few minutes)"
   # `--locked` is left out on purpose: one of the CLI's locked dependencies is not served
   # by the registry here. The default features only add TLS for downloads it never makes.
-  nice cargo install wasm-bindgen-cli --version "$bindgen_version" --no-default-features
+  # Unoptimised: it builds in 1 min 54 s instead of 3 min 29 s on 2 cores, and then takes
+  # 4.8 s instead of 0.7 s on the package's wasm, with the same output, byte for byte.
+  CARGO_PROFILE_RELEASE_OPT_LEVEL=0 nice cargo install wasm-bindgen-cli \
+    --version "$bindgen_version" --no-default-features
 fi
 
 if [ "${SKIP_CHROMIUM:-0}" != "1" ] && [ ! -x /usr/bin/chromium ]; then
-  say "apt-get install chromium"
-  if [ "$(id -u)" -eq 0 ]; then sudo=""; else sudo="sudo"; fi
-  $sudo apt-get update -q
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q chromium
+  ./scripts/setup-debian.sh chromium
 fi
 
 if ! wait "$npm_job"; then

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The Node-side checks of shardkit's glTF output: makes GLB/glTF files with the release
+# The Node-side checks of shardkit's glTF output: makes GLB/glTF files with the
 # CLI (and a batch over ../shared/meshes where it exists), runs the Khronos glTF
 # validator on them and on every GLB the Rust tests wrote (zero errors required), and
 # loads the fragment files with three.js's GLTFLoader, checking the node count that the
@@ -7,9 +7,11 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup-node-tools.sh
-cargo build --release -p shardkit-cli
+# The CLI of scripts/test.sh's workspace build (test profile: optimised, with debug
+# assertions), so that no second build of it is made; a no-op after that run.
+cargo test --workspace --all-targets --all-features --no-run --quiet
 target=${CARGO_TARGET_DIR:-target}
-bin="$target/release/shardkit"
+bin="$target/debug/shardkit"
 out="$target/gltf-check"
 rm -rf "$out"
 mkdir -p "$out"

@@ -78,9 +78,7 @@ took "wheel and add-on zip"
 
 if ! command -v blender >/dev/null; then
   say "apt-get install blender python3-numpy (a few minutes)"
-  if [ "$(id -u)" -eq 0 ]; then sudo=""; else sudo="sudo"; fi
-  $sudo apt-get update -q
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q blender python3-numpy
+  ./scripts/setup-debian.sh blender python3-numpy
   took "apt-get"
 fi
 

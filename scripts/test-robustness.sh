@@ -46,8 +46,10 @@ if [ "$extra" = 0 ]; then
   cargo test -p shardkit-cli --test corpus
 fi
 
+# In the test profile of the workspace build (optimised, with debug assertions), so that
+# it needs no build of its own after scripts/test.sh's.
 stage "10 million triangles (library and CLI; time and peak memory)"
-cargo test --release -p shardkit-cli --test huge_mesh -- --ignored --nocapture
+cargo test --workspace --all-features --test huge_mesh -- --ignored --nocapture
 
 if [ "$extra" = 0 ]; then
   # With --extra this is left out: it is a build of its own (about 3 minutes), and

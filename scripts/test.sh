@@ -6,11 +6,24 @@
 # Tests that read ../shared/meshes skip with a message where it is absent.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# Debian's chromium and blender download and unpack while cargo builds; the scripts that
+# need them wait for this job (each would install what is still missing itself).
+mkdir -p target
+./scripts/setup-debian.sh chromium blender python3-numpy >target/setup-debian.log 2>&1 &
+debian_job=$!
+wait_for_debian() {
+  if ! wait "$debian_job"; then
+    cat target/setup-debian.log >&2
+    echo "test.sh: scripts/setup-debian.sh failed (log above)" >&2
+    exit 1
+  fi
+}
 # Every feature on, so that the core's `parallel` and `hulls` code is tested too; then the
 # core alone with none, as the wasm build uses it.
 cargo test --workspace --all-targets --all-features "$@"
 cargo test -p shardkit --no-default-features --lib
 cargo test --workspace --doc --all-features
+wait_for_debian
 ./scripts/test-gltf.sh
 ./scripts/test-web.sh
 # The Python package (pytest) and the Blender add-on (headless Blender).

@@ -9,7 +9,8 @@
 //!
 //! Ignored in the plain test run (about a minute on 2 cores, and 4 GB of memory at its
 //! peak); `scripts/test-robustness.sh` runs it:
-//! `cargo test --release -p shardkit-cli --test huge_mesh -- --ignored --nocapture`.
+//! `cargo test --workspace --all-features --test huge_mesh -- --ignored --nocapture` (the
+//! test profile of scripts/test.sh's build; `--release` works too).
 //! `SHARDKIT_HUGE_TRIANGLES` sets another size (rounded to the torus grid).
 
 use shardkit::{check_closed, check_degenerate, fracture_planar, volume, PlanarOptions, Solid};
