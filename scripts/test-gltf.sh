@@ -8,8 +8,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup-node-tools.sh
 # The CLI of scripts/test.sh's workspace build (test profile: optimised, with debug
-# assertions), so that no second build of it is made; a no-op after that run.
-cargo test --workspace --all-targets --all-features --no-run --quiet
+# assertions; the same features), so that no second build of it is made: a no-op after
+# that run.
+cargo test --workspace --all-features --test cli --no-run --quiet
 target=${CARGO_TARGET_DIR:-target}
 bin="$target/debug/shardkit"
 out="$target/gltf-check"

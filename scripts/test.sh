@@ -19,8 +19,11 @@ wait_for_debian() {
   fi
 }
 # Every feature on, so that the core's `parallel` and `hulls` code is tested too; then the
-# core alone with none, as the wasm build uses it.
-cargo test --workspace --all-targets --all-features "$@"
+# core alone with none, as the wasm build uses it. `--tests` (not `--all-targets`) leaves
+# out the unit-test builds of the targets that have no unit tests (`test = false`: the
+# CLI and benchmark binaries, the Rapier layer's library); benches and examples build
+# and run in test mode as well.
+cargo test --workspace --all-features --tests --benches --examples "$@"
 cargo test -p shardkit --no-default-features --lib
 cargo test --workspace --doc --all-features
 wait_for_debian
@@ -29,5 +32,5 @@ wait_for_debian
 # The Python package (pytest) and the Blender add-on (headless Blender).
 ./scripts/test-python.sh
 # Issue 7's checks that the runs above leave out: serial goldens, 10 million triangles,
-# a short pass of every fuzz target (nightly).
-./scripts/test-robustness.sh --extra
+# a short pass of every fuzz target (nightly; 5 s each unless FUZZ_SECONDS says).
+FUZZ_SECONDS="${FUZZ_SECONDS:-5}" ./scripts/test-robustness.sh --extra

@@ -164,6 +164,11 @@ export interface WorldOptions {
   /** Seed of every fracture (an integer from 0 to 2^53 − 1; default 0). */
   seed?: number;
   budgets?: Budgets;
+  /**
+   * Whether fragments collide with one another (default true). False: they touch only
+   * static boxes, whole objects and projectiles, so a pile of debris costs far less a step.
+   */
+  fragmentsCollide?: boolean;
   materials?: WorldMaterials;
 }
 

@@ -7,19 +7,20 @@
 //!    with its worst frame, waits for jobs included. Then `bunny-large-drop`: the
 //!    278k-triangle bunny of ../shared/meshes dropped onto the floor, breaking into 100
 //!    Voronoi pieces, with jobs off and on.
-//! 2. Steps with 400 fragments awake.
+//! 2. Steps with 400 fragments awake: the stress scene, and a crate broken into 400 pieces
+//!    piling up on the floor, with fragments colliding with each other and without.
 //! 3. The frame in which a bunny breaks into 100 pieces, colliders included (the
 //!    thesis's measure), on bunny-small and bunny-large from ../shared/meshes (skipped
 //!    with a message where absent) and on the built-in bunny.
 //!
 //! `cargo run --release -p shardkit-bench --bin scene-bench [-- --steps N --repeat R
-//! --hull-points P]`
+//! --hull-points P --only scenes|awake|large|fracture]`
 
 use shardkit::{Mesh, Solid};
 use shardkit_bench::load_obj;
 use shardkit_rapier::{
-    run_scene, scene_with_delay, Breakage, Budgets, ColliderKind, DestructionWorld, Material,
-    Motion, StepReport, WorldOptions, SCENE_NAMES,
+    run_scene, scene_with_delay, Breakage, Budgets, ColliderKind, Debris, DestructionWorld,
+    Material, Motion, StepReport, WorldOptions, SCENE_NAMES,
 };
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -173,13 +174,18 @@ fn bunny_drop(solid: &Solid, steps: u64, delay: u32) -> Result<Vec<StepReport>, 
 
 /// Physics ms of the steps with 380 or more fragments awake, after a 1 m crate breaks
 /// into 400 pieces 1 m above the floor; and the most fragments awake.
-fn pile_400(steps: u64, collider: ColliderKind) -> Result<(Vec<f64>, usize), String> {
+fn pile_400(
+    steps: u64,
+    collider: ColliderKind,
+    debris: Debris,
+) -> Result<(Vec<f64>, usize), String> {
     let options = WorldOptions {
         budgets: Budgets {
             max_fragments: 1000,
             tiny: shardkit_rapier::TinyFragments::Keep,
             ..Default::default()
         },
+        debris,
         ..Default::default()
     };
     let mut w = DestructionWorld::new(options).map_err(|e| e.to_string())?;
@@ -229,23 +235,63 @@ fn main() -> ExitCode {
         }
         ColliderKind::Decomposition(_) => 64,
     };
+    let mut only: Option<String> = None;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
-        let v = args.next().and_then(|v| v.parse::<u64>().ok());
+        let text = args.next();
+        let v = text.as_deref().and_then(|v| v.parse::<u64>().ok());
         match (a.as_str(), v) {
             ("--steps", Some(v)) if v > 0 => steps = v,
             ("--repeat", Some(v)) if v > 0 => repeat = v as usize,
             ("--hull-points", Some(v)) if v >= 4 => hull_points = v,
+            ("--only", _) if text.as_deref().is_some_and(|t| SECTIONS.contains(&t)) => only = text,
             _ => {
-                eprintln!("usage: scene-bench [--steps N] [--repeat R] [--hull-points P]");
+                eprintln!(
+                    "usage: scene-bench [--steps N] [--repeat R] [--hull-points P] [--only {}]",
+                    SECTIONS.join("|")
+                );
                 return ExitCode::from(2);
             }
         }
     }
+    let run = |section: &str| only.as_deref().is_none_or(|o| o == section);
     println!(
         "threads: {} (RAYON_NUM_THREADS to change)",
         std::thread::available_parallelism().map_or(1, |n| n.get())
     );
+    let mut failed = false;
+    let mut section = |name: &str, result: Result<(), String>| {
+        if let Err(e) = result {
+            if !e.is_empty() {
+                eprintln!("{name}: {e}");
+            }
+            failed = true;
+        }
+    };
+    if run("scenes") {
+        section("scenes", named_scenes(steps));
+    }
+    if run("awake") {
+        section("awake", awake(steps, hull_points as usize));
+    }
+    if run("large") {
+        section("large", bunny_large_drop());
+    }
+    if run("fracture") {
+        section("fracture", fracture_frames(repeat, hull_points as usize));
+    }
+    if failed {
+        ExitCode::FAILURE
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
+/// The sections `--only` picks.
+const SECTIONS: [&str; 4] = ["scenes", "awake", "large", "fracture"];
+
+/// Section 1: every named scene, jobs off and on.
+fn named_scenes(steps: u64) -> Result<(), String> {
     println!("\n## Named scenes, {steps} steps of 1/60 s\n");
     println!(
         "Jobs off: the fracture is done in the step of the hit. Jobs on: `fracture_delay` 2, \
@@ -259,7 +305,7 @@ fn main() -> ExitCode {
             Ok(r) => r,
             Err(e) => {
                 eprintln!("{name}: {e}");
-                return ExitCode::FAILURE;
+                return Err(String::new());
             }
         };
         let mut phys: Vec<f64> = run.steps.iter().map(|s| s.report.physics_ms).collect();
@@ -281,7 +327,7 @@ fn main() -> ExitCode {
             Ok(mut s) => paced(steps, 1.0 / 60.0, || s.step()),
             Err(e) => {
                 eprintln!("{name}: {e}");
-                return ExitCode::FAILURE;
+                return Err(String::new());
             }
         };
         let (worst_on, breaking_on, waits) = frames_of(&jobs);
@@ -294,6 +340,11 @@ fn main() -> ExitCode {
         );
     }
 
+    Ok(())
+}
+
+/// Section 2: steps with about 400 fragments awake.
+fn awake(steps: u64, hull_points: usize) -> Result<(), String> {
     println!("\n## Steps with about 400 fragments awake\n");
     // The stress scene makes 400; a 400-piece pile is the other case.
     match run_scene("stress", steps.max(240), 1) {
@@ -322,22 +373,32 @@ fn main() -> ExitCode {
 
     // A 1 m crate broken into 400 pieces above the floor: the pieces fall and pile up.
     let collider = ColliderKind::Hull {
-        max_points: hull_points as usize,
+        max_points: hull_points,
     };
     println!("fragment colliders: hulls of at most {hull_points} points");
-    match pile_400(steps.clamp(60, 240), collider) {
-        Ok((mut busy, most)) => println!(
-            "pile-400: {} steps with >= 380 awake (most {most}): median {:.2} ms, worst {:.2} ms",
+    for (what, debris) in [
+        ("debris against debris", Debris::default()),
+        (
+            "debris against the world only",
+            Debris {
+                collide_with_each_other: false,
+            },
+        ),
+    ] {
+        let (mut busy, most) = pile_400(steps.clamp(60, 240), collider, debris)?;
+        println!(
+            "pile-400, {what}: {} steps with >= 380 awake (most {most}): median {:.2} ms, worst {:.2} ms",
             busy.len(),
             median(&mut busy),
             max(&busy)
-        ),
-        Err(e) => {
-            eprintln!("pile-400: {e}");
-            return ExitCode::FAILURE;
-        }
+        );
     }
 
+    Ok(())
+}
+
+/// Section 1's last scene: `bunny-large-drop`, jobs off and on.
+fn bunny_large_drop() -> Result<(), String> {
     println!("\n## bunny-large-drop: the 278k-triangle bunny falls 1 m and breaks into 100 Voronoi pieces\n");
     let large =
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/meshes/bunny-large.obj");
@@ -346,7 +407,7 @@ fn main() -> ExitCode {
             Ok(s) => s,
             Err(e) => {
                 eprintln!("bunny-large-drop: {e}");
-                return ExitCode::FAILURE;
+                return Err(String::new());
             }
         };
         println!("| jobs | worst frame | worst hit or swap frame | waits | fractures | hit at step | fragments at step |");
@@ -371,7 +432,7 @@ fn main() -> ExitCode {
                 }
                 Err(e) => {
                     eprintln!("bunny-large-drop: {e}");
-                    return ExitCode::FAILURE;
+                    return Err(String::new());
                 }
             }
         }
@@ -379,6 +440,14 @@ fn main() -> ExitCode {
         println!("SKIP bunny-large-drop: {} absent", large.display());
     }
 
+    Ok(())
+}
+
+/// Section 3: the frame in which a bunny breaks into 100 pieces.
+fn fracture_frames(repeat: usize, hull_points: usize) -> Result<(), String> {
+    let collider = ColliderKind::Hull {
+        max_points: hull_points,
+    };
     println!("\n## The fracture frame: a bunny into 100 pieces, colliders included (median of {repeat})\n");
     println!("| mesh | triangles | method | frame | physics | fracture | colliders | fragments |");
     println!("|---|---|---|---|---|---|---|---|");
@@ -395,7 +464,7 @@ fn main() -> ExitCode {
             Ok(m) => meshes.push((name.to_string(), m)),
             Err(e) => {
                 eprintln!("{e}");
-                return ExitCode::FAILURE;
+                return Err(String::new());
             }
         }
     }
@@ -404,7 +473,7 @@ fn main() -> ExitCode {
             Ok(s) => s,
             Err(e) => {
                 eprintln!("{name}: {e}");
-                return ExitCode::FAILURE;
+                return Err(String::new());
             }
         };
         for (method, breakage) in [
@@ -431,7 +500,7 @@ fn main() -> ExitCode {
                     Ok(r) => rows.push(r),
                     Err(e) => {
                         eprintln!("{name} {method}: {e}");
-                        return ExitCode::FAILURE;
+                        return Err(String::new());
                     }
                 }
             }
@@ -450,5 +519,5 @@ fn main() -> ExitCode {
             );
         }
     }
-    ExitCode::SUCCESS
+    Ok(())
 }

@@ -32,6 +32,7 @@
 
 mod budget;
 mod colliders;
+mod debris;
 mod impacts;
 mod jobs;
 mod material;
@@ -39,6 +40,7 @@ mod scenes;
 mod world;
 
 pub use budget::{Budgets, TinyFragments};
+pub use debris::Debris;
 pub use material::{Breakage, ColliderKind, DecalStyle, Material};
 pub use scenes::{
     run_scene, run_scene_with_delay, scene, scene_with_delay, Scene, SceneRun, SceneStep,

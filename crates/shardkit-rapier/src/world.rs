@@ -5,6 +5,7 @@
 
 use crate::budget::{Budgets, TinyFragments};
 use crate::colliders::{fragment_mass, fragment_shapes};
+use crate::debris::Debris;
 use crate::impacts::{Hit, HitCollector};
 use crate::jobs::{Outcome, Running, Work};
 use crate::material::{Breakage, Material};
@@ -95,6 +96,8 @@ pub struct WorldOptions {
     /// pose and velocity of that step. A step whose job is not done waits for it. The
     /// result does not depend on threads: the same seed gives the same world.
     pub fracture_delay: u32,
+    /// How fragment bodies simulate (debris against debris).
+    pub debris: Debris,
 }
 
 impl Default for WorldOptions {
@@ -106,6 +109,7 @@ impl Default for WorldOptions {
             seed: 0,
             parallel: true,
             fracture_delay: 0,
+            debris: Debris::default(),
         }
     }
 }
@@ -453,6 +457,10 @@ impl DestructionWorld {
                 .density(0.0)
                 .friction(friction)
                 .restitution(restitution);
+            if kind == ObjectKind::Fragment {
+                let groups = self.options.debris.groups();
+                b = b.collision_groups(groups).solver_groups(groups);
+            }
             if let Some(t) = threshold {
                 // Report forces from half the strength on, for decals; fracture checks
                 // the strength itself.

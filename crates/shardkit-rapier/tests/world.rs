@@ -6,8 +6,8 @@ use shardkit::{builtin, check_closed, fracture, plane_split, BreakPolicy, CutOpt
 use shardkit::{PlanarOptions, Plane, Solid};
 use shardkit_rapier::{
     run_scene, run_scene_with_delay, scene, scene_with_delay, Breakage, Budgets, ColliderKind,
-    DamageStates, DecalStyle, DestructionWorld, Material, Motion, ObjectId, ObjectKind, StepReport,
-    TinyFragments, WorldError, WorldEvent, WorldOptions, SCENE_NAMES,
+    DamageStates, Debris, DecalStyle, DestructionWorld, Material, Motion, ObjectId, ObjectKind,
+    StepReport, TinyFragments, WorldError, WorldEvent, WorldOptions, SCENE_NAMES,
 };
 use std::sync::Arc;
 
@@ -293,6 +293,93 @@ fn sleeping_fragments_rest_on_the_floor() {
         assert!(r.fragments >= 4, "seed {seed}: {} fragments", r.fragments);
         check_sane_where(&w, "cube pieces asleep", 0.006, |o| o.sleeping);
         check_sane(&w, "cube pieces", 0.03);
+    }
+}
+
+/// The most pairs of two fragments' colliders in touch at one step, over `steps` steps
+/// of `w`; every step's fracture must conserve mass.
+fn most_fragment_contacts(w: &mut DestructionWorld, steps: usize, what: &str) -> usize {
+    let mut most = 0;
+    for _ in 0..steps {
+        let r = w.step();
+        check_fracture_conserves(&r, what);
+        let fragments: std::collections::HashSet<_> = w
+            .objects()
+            .filter(|o| o.kind == ObjectKind::Fragment)
+            .map(|o| o.body)
+            .collect();
+        let physics = w.physics();
+        let of_fragment = |c: shardkit_rapier::rapier3d::prelude::ColliderHandle| {
+            physics.colliders[c]
+                .parent()
+                .is_some_and(|b| fragments.contains(&b))
+        };
+        let touching = physics
+            .narrow_phase
+            .contact_pairs()
+            .filter(|p| p.has_any_active_contact())
+            .filter(|p| of_fragment(p.collider1) && of_fragment(p.collider2))
+            .count();
+        most = most.max(touching);
+    }
+    most
+}
+
+/// With `Debris::collide_with_each_other` off, no two fragments touch (the narrow phase
+/// has no pair of fragment colliders in contact at any step), yet they land on the floor
+/// and rest on it; on, the same pile has many such contacts.
+#[test]
+fn debris_that_ignores_debris_touches_only_the_world() {
+    for collide in [true, false] {
+        let what = format!("collide_with_each_other {collide}");
+        let mut w = DestructionWorld::new(WorldOptions {
+            debris: Debris {
+                collide_with_each_other: collide,
+            },
+            budgets: Budgets {
+                remove_after_sleep: None,
+                ..Default::default()
+            },
+            ..Default::default()
+        })
+        .unwrap();
+        w.add_static_box([0.0, -0.5, 0.0], [FLOOR_HALF, 0.5, FLOOR_HALF])
+            .unwrap();
+        let material = Material {
+            density: 1000.0,
+            strength: 1e9,
+            breakage: Breakage::Planar {
+                pieces: 27,
+                radius: 0.1,
+                axes: [true; 3],
+            },
+            ..Default::default()
+        };
+        let id = w
+            .add_destructible(
+                cube(0.5),
+                [0.0, 1.0, 0.0],
+                IDENTITY,
+                Motion::Fixed,
+                material,
+            )
+            .unwrap();
+        w.break_at(id, [0.0, 1.0, 0.0], [0.0; 3]).unwrap();
+        let most = most_fragment_contacts(&mut w, 240, &what);
+        let fragments = w
+            .objects()
+            .filter(|o| o.kind == ObjectKind::Fragment)
+            .count();
+        assert!(fragments >= 20, "{what}: {fragments} fragments");
+        if collide {
+            assert!(
+                most >= fragments / 2,
+                "{what}: at most {most} fragment pairs touched"
+            );
+        } else {
+            assert_eq!(most, 0, "{what}: fragments touched each other");
+        }
+        check_sane(&w, &what, 0.03);
     }
 }
 

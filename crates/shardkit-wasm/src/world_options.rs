@@ -29,7 +29,7 @@ pub const MAX_FORCE: f64 = 1e12;
 /// The largest fracture depth a material may allow.
 pub const MAX_DEPTH: u64 = 16;
 
-const WORLD_KEYS: &[&str] = &["gravity", "dt", "seed", "budgets"];
+const WORLD_KEYS: &[&str] = &["gravity", "dt", "seed", "budgets", "fragmentsCollide"];
 const BUDGET_KEYS: &[&str] = &[
     "fracturesPerStep",
     "maxFragments",
@@ -247,6 +247,11 @@ pub fn world_options(v: &Value) -> Result<WorldOptions, BindError> {
     }
     if let Some(b) = section(v, "budgets", BUDGET_KEYS)? {
         o.budgets = budgets(b)?;
+    }
+    match v.get("fragmentsCollide") {
+        None => {}
+        Some(Value::Bool(b)) => o.debris.collide_with_each_other = *b,
+        Some(other) => return Err(wrong_type("fragmentsCollide", "a boolean", other)),
     }
     Ok(o)
 }

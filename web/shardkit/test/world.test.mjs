@@ -107,6 +107,23 @@ test('the same seed gives the same stateHash; another seed another', async () =>
   assert.notEqual(await run(8), a);
 });
 
+test('fragmentsCollide: false gives another world than the default, and the same each run', async () => {
+  async function run(options) {
+    const world = await World.create({ seed: 3, ...options });
+    world.addStaticBox({ center: [0, -0.5, 0], halfExtents: [20, 0.5, 20] });
+    const cube = world.add(builtin('cube'), { position: [0, 1, 0], motion: 'fixed', material: { method: 'planar', pieces: 12, strength: 1e9 } });
+    world.breakAt(cube, [0, 1, 0]);
+    for (let i = 0; i < 90; i++) world.step();
+    const hash = world.stateHash();
+    world.dispose();
+    return hash;
+  }
+  const apart = await run({ fragmentsCollide: false });
+  assert.equal(await run({ fragmentsCollide: false }), apart);
+  assert.notEqual(await run({ fragmentsCollide: true }), apart);
+  assert.equal(await run({}), await run({ fragmentsCollide: true }));
+});
+
 test('Object3Ds follow the pose buffer, also after wasm memory grows', async () => {
   const world = await World.create({ seed: 1, budgets: { maxFragments: 2000, removeAfterSleep: false, tiny: 'keep' } });
   world.addStaticBox({ center: [0, -0.5, 0], halfExtents: [20, 0.5, 20] });
@@ -202,6 +219,7 @@ function throwsShardkit(f, name, message) {
 test('bad input throws the Rust message, and the world keeps working', async () => {
   await assert.rejects(World.create({ dt: 0 }), (e) => e.name === 'OptionsError' && /^dt must be more than 0/.test(e.message));
   await assert.rejects(World.create({ gravty: [0, 0, 0] }), (e) => e.name === 'OptionsError' && /^unknown option "gravty"/.test(e.message));
+  await assert.rejects(World.create({ fragmentsCollide: 'no' }), (e) => e.name === 'OptionsError' && /^fragmentsCollide must be a boolean/.test(e.message));
   await assert.rejects(World.scene('bunny-jump'), (e) => e.name === 'OptionsError' && /^unknown scene "bunny-jump" \(known: bunny-drop/.test(e.message));
   const world = await World.scene('tower', { seed: 1, scripted: false });
   const box = world.ids().find((id) => world.info(id).kind === 'destructible');
