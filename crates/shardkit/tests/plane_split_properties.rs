@@ -116,43 +116,62 @@ proptest! {
 /// ones), plus scaled copies. A cut may be refused with `SelfIntersecting` only where
 /// the mesh passes through itself, and rarely (none of them does since the bunnies were
 /// remade; `self_intersecting_mesh_is_refused_where_it_crosses` covers that path).
+/// One thread per mesh: this is the longest test of the crate (a minute on one core).
 #[test]
 fn random_planes_on_shared_closed_meshes() {
-    for &name in SHARED_CLOSED {
-        let Some(mesh) = shared_mesh(name) else {
-            continue;
-        };
-        check_closed(&mesh).unwrap_or_else(|e| panic!("{name}: input not closed: {e}"));
-        let pairs = self_intersections(&mesh, 1000);
-        let cases = match mesh.triangle_count() {
-            n if n > 100_000 => 24,
-            n if n > 30_000 => 100,
-            _ => 300,
-        };
-        let mut rng = Rng(0x5eed ^ name.len() as u64);
-        let mut refused = 0;
-        for _ in 0..cases {
-            let plane = random_plane(&mesh, &mut rng);
-            if !cut_and_check_allowing_self_intersection(&mesh, &plane, name, &pairs) {
-                refused += 1;
-            }
+    std::thread::scope(|scope| {
+        for &name in SHARED_CLOSED {
+            scope.spawn(move || random_planes_on_shared_mesh(name));
         }
-        assert!(
-            refused * 20 <= cases,
-            "{name}: {refused} of {cases} cuts refused"
-        );
-        if mesh.triangle_count() <= 30_000 {
-            for s in [1e-6f32, 1e6] {
-                let m = mesh.map_positions(|p| p.map(|c| c * s)).unwrap();
-                for _ in 0..30 {
-                    let plane = random_plane(&m, &mut rng);
-                    cut_and_check_allowing_self_intersection(
-                        &m,
-                        &plane,
-                        &format!("{name}×{s:e}"),
-                        &pairs,
-                    );
-                }
+    });
+}
+
+fn random_planes_on_shared_mesh(name: &str) {
+    let Some(mesh) = shared_mesh(name) else {
+        return;
+    };
+    check_closed(&mesh).unwrap_or_else(|e| panic!("{name}: input not closed: {e}"));
+    let pairs = self_intersections(&mesh, 1000);
+    let cases: usize = match mesh.triangle_count() {
+        n if n > 100_000 => 24,
+        n if n > 30_000 => 100,
+        _ => 300,
+    };
+    let mut rng = Rng(0x5eed ^ name.len() as u64);
+    let planes: Vec<Plane> = (0..cases).map(|_| random_plane(&mesh, &mut rng)).collect();
+    // The cuts of one mesh on two threads too: the largest mesh alone takes most of the
+    // test's time.
+    let refused: usize = std::thread::scope(|scope| {
+        let checks: Vec<_> = planes
+            .chunks(cases.div_ceil(2))
+            .map(|chunk| {
+                scope.spawn(|| {
+                    chunk
+                        .iter()
+                        .filter(|plane| {
+                            !cut_and_check_allowing_self_intersection(&mesh, plane, name, &pairs)
+                        })
+                        .count()
+                })
+            })
+            .collect();
+        checks.into_iter().map(|c| c.join().unwrap()).sum()
+    });
+    assert!(
+        refused * 20 <= cases,
+        "{name}: {refused} of {cases} cuts refused"
+    );
+    if mesh.triangle_count() <= 30_000 {
+        for s in [1e-6f32, 1e6] {
+            let m = mesh.map_positions(|p| p.map(|c| c * s)).unwrap();
+            for _ in 0..30 {
+                let plane = random_plane(&m, &mut rng);
+                cut_and_check_allowing_self_intersection(
+                    &m,
+                    &plane,
+                    &format!("{name}×{s:e}"),
+                    &pairs,
+                );
             }
         }
     }
