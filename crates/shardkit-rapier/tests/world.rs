@@ -248,40 +248,48 @@ fn a_fracture_job_of_a_removed_object_is_dropped() {
     assert!(removed.is_some(), "no job started");
 }
 
+/// A world of `options` with the floor and a fixed 0.5 m cube at y = 1 (density 1000,
+/// unbreakable by contact), broken at its centre into `pieces` planar pieces, which
+/// appear at the next step.
+fn broken_cube_on_floor(options: WorldOptions, pieces: usize) -> DestructionWorld {
+    let mut w = DestructionWorld::new(options).unwrap();
+    w.add_static_box([0.0, -0.5, 0.0], [FLOOR_HALF, 0.5, FLOOR_HALF])
+        .unwrap();
+    let material = Material {
+        density: 1000.0,
+        strength: 1e9,
+        breakage: Breakage::Planar {
+            pieces,
+            radius: 0.1,
+            axes: [true; 3],
+        },
+        ..Default::default()
+    };
+    let id = w
+        .add_destructible(
+            cube(0.5),
+            [0.0, 1.0, 0.0],
+            IDENTITY,
+            Motion::Fixed,
+            material,
+        )
+        .unwrap();
+    w.break_at(id, [0.0, 1.0, 0.0], [0.0; 3]).unwrap();
+    w
+}
+
 #[test]
 fn sleeping_fragments_rest_on_the_floor() {
     for seed in 0..4 {
-        let mut w = DestructionWorld::new(WorldOptions {
+        let options = WorldOptions {
             seed,
             budgets: Budgets {
                 remove_after_sleep: None,
                 ..Default::default()
             },
             ..Default::default()
-        })
-        .unwrap();
-        w.add_static_box([0.0, -0.5, 0.0], [FLOOR_HALF, 0.5, FLOOR_HALF])
-            .unwrap();
-        let material = Material {
-            density: 1000.0,
-            strength: 1e9,
-            breakage: Breakage::Planar {
-                pieces: 8,
-                radius: 0.1,
-                axes: [true; 3],
-            },
-            ..Default::default()
         };
-        let id = w
-            .add_destructible(
-                cube(0.5),
-                [0.0, 1.0, 0.0],
-                IDENTITY,
-                Motion::Fixed,
-                material,
-            )
-            .unwrap();
-        w.break_at(id, [0.0, 1.0, 0.0], [0.0; 3]).unwrap();
+        let mut w = broken_cube_on_floor(options, 8);
         let mut r = w.step();
         for _ in 0..400 {
             r = w.step();
@@ -332,7 +340,7 @@ fn most_fragment_contacts(w: &mut DestructionWorld, steps: usize, what: &str) ->
 fn debris_that_ignores_debris_touches_only_the_world() {
     for collide in [true, false] {
         let what = format!("collide_with_each_other {collide}");
-        let mut w = DestructionWorld::new(WorldOptions {
+        let options = WorldOptions {
             debris: Debris {
                 collide_with_each_other: collide,
             },
@@ -341,30 +349,8 @@ fn debris_that_ignores_debris_touches_only_the_world() {
                 ..Default::default()
             },
             ..Default::default()
-        })
-        .unwrap();
-        w.add_static_box([0.0, -0.5, 0.0], [FLOOR_HALF, 0.5, FLOOR_HALF])
-            .unwrap();
-        let material = Material {
-            density: 1000.0,
-            strength: 1e9,
-            breakage: Breakage::Planar {
-                pieces: 27,
-                radius: 0.1,
-                axes: [true; 3],
-            },
-            ..Default::default()
         };
-        let id = w
-            .add_destructible(
-                cube(0.5),
-                [0.0, 1.0, 0.0],
-                IDENTITY,
-                Motion::Fixed,
-                material,
-            )
-            .unwrap();
-        w.break_at(id, [0.0, 1.0, 0.0], [0.0; 3]).unwrap();
+        let mut w = broken_cube_on_floor(options, 27);
         let most = most_fragment_contacts(&mut w, 240, &what);
         let fragments = w
             .objects()
