@@ -11,8 +11,7 @@
 
 use crate::math;
 use crate::mesh::Mesh;
-use crate::plane::{cross, dot, scale, sub, Plane};
-use crate::predicates::Sign;
+use crate::plane::{clip_polygon, cross, dot, scale, sub, Plane};
 use std::fmt;
 
 /// Where and how a decal is placed.
@@ -107,12 +106,6 @@ fn normalize(a: [f64; 3]) -> Option<[f64; 3]> {
     (l > 1e-300 && l.is_finite()).then(|| scale(a, 1.0 / l))
 }
 
-/// A clipped vertex: its position and where on the quad it lies.
-#[derive(Clone, Copy)]
-struct ClipVertex {
-    p: [f64; 3],
-}
-
 /// The decal that `options` places on `mesh`: possibly empty, when no facing surface
 /// lies within the box.
 ///
@@ -161,8 +154,8 @@ pub fn project_decal(mesh: &Mesh, options: &DecalOptions) -> Result<Decal, Decal
     let cos_max = math::cos(o.max_angle);
     let reach = (half[0] * half[0] + half[1] * half[1] + half[2] * half[2]).sqrt();
     let mut decal = Decal::default();
-    let mut poly: Vec<ClipVertex> = Vec::with_capacity(12);
-    let mut next: Vec<ClipVertex> = Vec::with_capacity(12);
+    let mut poly: Vec<[f64; 3]> = Vec::with_capacity(12);
+    let mut next: Vec<[f64; 3]> = Vec::with_capacity(12);
     for tri in mesh.triangles() {
         let q = tri.map(|v| mesh.positions()[v as usize].map(f64::from));
         // Outside the box's bounding sphere: no part of it can be kept.
@@ -184,9 +177,9 @@ pub fn project_decal(mesh: &Mesh, options: &DecalOptions) -> Result<Decal, Decal
             continue;
         }
         poly.clear();
-        poly.extend(q.iter().map(|&p| ClipVertex { p }));
+        poly.extend_from_slice(&q);
         for plane in &planes {
-            clip(&poly, plane, &mut next);
+            clip_polygon(&poly, plane, &mut next);
             std::mem::swap(&mut poly, &mut next);
             if poly.len() < 3 {
                 break;
@@ -198,8 +191,8 @@ pub fn project_decal(mesh: &Mesh, options: &DecalOptions) -> Result<Decal, Decal
         let base = decal.positions.len() as u32;
         let lift = scale(f, o.offset);
         for v in &poly {
-            let d = sub(v.p, o.center);
-            let p = [0, 1, 2].map(|k| v.p[k] + lift[k]);
+            let d = sub(*v, o.center);
+            let p = [0, 1, 2].map(|k| v[k] + lift[k]);
             decal.positions.push(p.map(|x| x as f32));
             decal.normals.push(f.map(|x| x as f32));
             decal.uvs.push([
@@ -217,30 +210,6 @@ pub fn project_decal(mesh: &Mesh, options: &DecalOptions) -> Result<Decal, Decal
 
 /// One Sutherland–Hodgman pass: the part of the convex polygon `poly` on or above
 /// `plane`, into `out`.
-fn clip(poly: &[ClipVertex], plane: &Plane, out: &mut Vec<ClipVertex>) {
-    out.clear();
-    let n = poly.len();
-    for i in 0..n {
-        let a = poly[i];
-        let b = poly[(i + 1) % n];
-        let sa = plane.side(a.p);
-        let sb = plane.side(b.p);
-        if sa != Sign::Negative {
-            out.push(a);
-        }
-        if (sa == Sign::Positive && sb == Sign::Negative)
-            || (sa == Sign::Negative && sb == Sign::Positive)
-        {
-            let da = plane.signed_distance(a.p);
-            let db = plane.signed_distance(b.p);
-            let s = (da / (da - db)).clamp(0.0, 1.0);
-            out.push(ClipVertex {
-                p: [0, 1, 2].map(|k| a.p[k] + (b.p[k] - a.p[k]) * s),
-            });
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

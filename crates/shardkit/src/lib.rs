@@ -33,7 +33,10 @@
 
 #![warn(missing_docs)]
 
+mod anchors;
+mod bonds;
 mod cdt;
+mod coarse_correction;
 #[cfg(feature = "hulls")]
 mod containing_hull;
 #[cfg(feature = "hulls")]
@@ -58,12 +61,16 @@ mod quickhull;
 mod repair;
 mod self_intersections;
 mod solid;
+mod stress_solver;
+mod support_graph;
 mod voronoi_cells;
 mod voronoi_fracture;
 mod weld;
 
 pub mod builtin;
 
+pub use anchors::{anchor_bonds, Anchor};
+pub use bonds::{fragment_bonds, Bond, BondOptions};
 pub use cdt::{delaunay, triangulate_constrained, CdtError};
 #[cfg(feature = "hulls")]
 pub use containing_hull::{containing_hull, containing_hull_of_points};
@@ -94,6 +101,11 @@ pub use predicates::Sign;
 pub use repair::{repair, RepairError, RepairOptions, RepairReport};
 pub use self_intersections::self_intersections;
 pub use solid::{Solid, SolidOptions};
+pub use stress_solver::{
+    force_imbalance, BondImpulse, BondStress, NodeLoad, SolveReport, StressError, StressLimits,
+    StressMaterial, StressNode, StressSettings, StressSolver, StressStep,
+};
+pub use support_graph::{IslandSplit, SupportGraph, SupportGraphError, WORLD};
 pub use voronoi_cells::{voronoi_cells, VoronoiCell, VoronoiError};
 pub use voronoi_fracture::{fracture_voronoi, voronoi_sites, Sites, VoronoiOptions};
 pub use weld::{weld, Weld};

@@ -51,6 +51,31 @@ pub struct Plane {
     v: [f64; 3],
 }
 
+/// `polygon` clipped to the side of `plane` that its normal points to, points on the plane
+/// kept (one step of Sutherland and Hodgman, "Reentrant polygon clipping", CACM 17(1),
+/// 1974): each corner's side is exact, the crossing points are computed in `f64`.
+pub(crate) fn clip_polygon(polygon: &[[f64; 3]], plane: &Plane, out: &mut Vec<[f64; 3]>) {
+    out.clear();
+    let n = polygon.len();
+    for i in 0..n {
+        let a = polygon[i];
+        let b = polygon[(i + 1) % n];
+        let sa = plane.side(a);
+        let sb = plane.side(b);
+        if sa != Sign::Negative {
+            out.push(a);
+        }
+        if (sa == Sign::Positive && sb == Sign::Negative)
+            || (sa == Sign::Negative && sb == Sign::Positive)
+        {
+            let da = plane.signed_distance(a);
+            let db = plane.signed_distance(b);
+            let s = (da / (da - db)).clamp(0.0, 1.0);
+            out.push([0, 1, 2].map(|k| a[k] + (b[k] - a[k]) * s));
+        }
+    }
+}
+
 #[inline]
 pub(crate) fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
