@@ -1,5 +1,7 @@
 //! What the benchmark runners share.
 
+pub mod stress;
+
 use shardkit::{Mesh, MeshBuffers};
 use std::path::Path;
 

@@ -12,9 +12,11 @@
 //! 3. The frame in which a bunny breaks into 100 pieces, colliders included (the
 //!    thesis's measure), on bunny-small and bunny-large from ../shared/meshes (skipped
 //!    with a message where absent) and on the built-in bunny.
+//! 4. The stress solver on 1,000 bonded cubes with 4,000 bonds, beside Blast's
+//!    (`blast-stress-solver`) on the same structure and loads.
 //!
 //! `cargo run --release -p shardkit-bench --bin scene-bench [-- --steps N --repeat R
-//! --hull-points P --only scenes|awake|large|fracture]`
+//! --hull-points P --only scenes|awake|large|fracture|stress]`
 
 use shardkit::{Mesh, Solid};
 use shardkit_bench::load_obj;
@@ -280,6 +282,9 @@ fn main() -> ExitCode {
     if run("fracture") {
         section("fracture", fracture_frames(repeat, hull_points as usize));
     }
+    if run("stress") {
+        section("stress", stress(steps));
+    }
     if failed {
         ExitCode::FAILURE
     } else {
@@ -288,7 +293,7 @@ fn main() -> ExitCode {
 }
 
 /// The sections `--only` picks.
-const SECTIONS: [&str; 4] = ["scenes", "awake", "large", "fracture"];
+const SECTIONS: [&str; 5] = ["scenes", "awake", "large", "fracture", "stress"];
 
 /// Section 1: every named scene, jobs off and on.
 fn named_scenes(steps: u64) -> Result<(), String> {
@@ -520,4 +525,152 @@ fn fracture_frames(repeat: usize, hull_points: usize) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+/// Section 5: the stress solver on 1,000 bonded cubes with 4,000 bonds, beside Blast's
+/// on the same structure and loads, in one run: time per step (warm-started, 25
+/// iterations at most, as a game runs them), the force imbalance left, and whether the
+/// same bonds are the most stressed as in the converged answer.
+fn stress(steps: u64) -> Result<(), String> {
+    use blast_stress_solver::StressImpulse;
+    use shardkit::{force_imbalance, StressSettings, StressSolver, SupportGraph};
+    use shardkit_bench::stress::{
+        blast_impulses, blast_processor, blast_solve, blast_velocities, lattice, loads,
+    };
+    let (nodes, bonds) = lattice(10, 10, 10, 4000);
+    let graph = SupportGraph::new(nodes.len(), bonds.clone()).map_err(|e| e.to_string())?;
+    let settings = |max_iterations| StressSettings {
+        max_iterations,
+        tolerance: 0.0,
+    };
+    let make = |max_iterations| {
+        StressSolver::new(
+            graph.clone(),
+            nodes.clone(),
+            shardkit::StressMaterial::CONCRETE,
+            settings(max_iterations),
+        )
+        .map_err(|e| e.to_string())
+    };
+    // Each step pushes a different top cube sideways, as impacts would.
+    let top = nodes.len() - 100;
+    let step_loads = |s: u64| loads(&nodes, top + (s as usize * 37) % 100, [2e6, 0.0, 5e5]);
+    // Both solvers at each budget, stepped in turn so that both see the same machine.
+    let run = |budget: u32| -> Result<Run, String> {
+        let mut ours = make(budget)?;
+        let mut blast = blast_processor(&nodes, &bonds)?;
+        let mut impulses = vec![StressImpulse::default(); bonds.len()];
+        let mut out = Run::default();
+        for s in 0..steps {
+            let load = step_loads(s);
+            let velocities = blast_velocities(&nodes, &load);
+            let t = std::time::Instant::now();
+            ours.solve(&load).map_err(|e| e.to_string())?;
+            out.ours_ms.push(t.elapsed().as_secs_f64() * 1e3);
+            let t = std::time::Instant::now();
+            blast_solve(&mut blast, &mut impulses, &velocities, budget, s > 0);
+            out.blast_ms.push(t.elapsed().as_secs_f64() * 1e3);
+            out.ours_err
+                .push(force_imbalance(&graph, &nodes, ours.impulses(), &load));
+            let theirs = blast_impulses(&impulses);
+            out.blast_err
+                .push(force_imbalance(&graph, &nodes, &theirs, &load));
+        }
+        out.ours_stress = ours.stresses().to_vec();
+        out.blast_stress = ours.stresses_of(&blast_impulses(&impulses));
+        Ok(out)
+    };
+    let runs = [25, 8].map(|budget| (budget, run(budget)));
+    // The converged answer for the last step's loads, and the 5% most stressed bonds in it.
+    let last = step_loads(steps - 1);
+    let mut exact = make(5000)?;
+    exact.solve(&last).map_err(|e| e.to_string())?;
+    let worst = |stresses: &[shardkit::BondStress]| {
+        let mut order: Vec<(f64, usize)> = stresses
+            .iter()
+            .enumerate()
+            .map(|(b, s)| (s.compression.max(s.tension).max(s.shear), b))
+            .collect();
+        order.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        let mut top: Vec<usize> = order[..order.len() / 20].iter().map(|o| o.1).collect();
+        top.sort_unstable();
+        top
+    };
+    let reference = worst(exact.stresses());
+    let same = |set: &[usize]| {
+        set.iter()
+            .filter(|b| reference.binary_search(b).is_ok())
+            .count()
+    };
+    println!(
+        "\n## Stress solver: 1,000 cubes, {} bonds, {steps} steps\n",
+        bonds.len()
+    );
+    println!(
+        "Gravity and a 2 MN push on a different top cube each step; each solver warm-started \
+         from its last step, at most the given iterations a step. Imbalance: the largest force \
+         or torque left unbalanced at a node, over the largest load (0 is exact). Top 5%: of \
+         the {} most stressed bonds of the converged answer, how many each solver's last step \
+         also has among its top 5%. Blast: `blast-stress-solver` 0.4.1's `StressProcessor` \
+         (SIMD: {}).\n",
+        reference.len(),
+        blast_stress_solver::StressProcessor::using_simd()
+    );
+    println!("| solver | iterations | median step | worst step | median imbalance | last imbalance | top 5% as converged |");
+    println!("|---|---|---|---|---|---|---|");
+    let mut ratios = Vec::new();
+    for (budget, result) in runs {
+        let mut r = result?;
+        for (name, ms, err, stress) in [
+            ("shardkit", &mut r.ours_ms, &r.ours_err, &r.ours_stress),
+            ("Blast", &mut r.blast_ms, &r.blast_err, &r.blast_stress),
+        ] {
+            let mut e = err.clone();
+            println!(
+                "| {name} | {budget} | {:.3} ms | {:.3} ms | {:.1e} | {:.1e} | {} of {} |",
+                median(ms),
+                max(ms),
+                median(&mut e),
+                err.last().copied().unwrap_or(f64::NAN),
+                same(&worst(stress)),
+                reference.len()
+            );
+        }
+        ratios.push(format!(
+            "{:.2}× at {budget} iterations",
+            median(&mut r.blast_ms) / median(&mut r.ours_ms)
+        ));
+    }
+    println!(
+        "\nBlast's median step over shardkit's: {}. An 8 MB memcpy here: {:.2} ms.",
+        ratios.join(", "),
+        memcpy_ms()
+    );
+    Ok(())
+}
+
+/// One budget's steps of both solvers in the stress section.
+#[derive(Default)]
+struct Run {
+    ours_ms: Vec<f64>,
+    blast_ms: Vec<f64>,
+    ours_err: Vec<f64>,
+    blast_err: Vec<f64>,
+    ours_stress: Vec<shardkit::BondStress>,
+    blast_stress: Vec<shardkit::BondStress>,
+}
+
+/// Median time of 30 copies of 8 MB, for comparing machines.
+fn memcpy_ms() -> f64 {
+    let src = vec![1u8; 8 << 20];
+    let mut dst = vec![0u8; 8 << 20];
+    let mut times: Vec<f64> = (0..30)
+        .map(|_| {
+            let t = std::time::Instant::now();
+            dst.copy_from_slice(std::hint::black_box(&src));
+            std::hint::black_box(&dst);
+            t.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    median(&mut times)
 }
