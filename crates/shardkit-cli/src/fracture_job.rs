@@ -4,10 +4,12 @@
 use crate::{load, outln, parse_point, print_json, repair_scene};
 use serde_json::{json, Value};
 use shardkit::{
-    fracture, CutPoint, Fragment, GlassOptions, GlassPattern, Method as FractureMethod, Normals,
-    PatternOptions, PlanarOptions, Sites, Solid, VoronoiOptions,
+    fracture, fragment_bonds, Bond, BondOptions, CutPoint, Fragment, GlassOptions, GlassPattern,
+    Method as FractureMethod, Normals, PatternOptions, PlanarOptions, Sites, Solid, VoronoiOptions,
 };
-use shardkit_io::{write_pieces, write_preview, FragmentInfo, Group, Piece, PreviewOptions};
+use shardkit_io::{
+    bonds_json, write_pieces, write_preview, FragmentInfo, Group, Piece, PreviewOptions,
+};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -82,6 +84,10 @@ pub struct FractureArgs {
     /// Most points of each collider hull.
     #[arg(long, default_value_t = 64)]
     pub hull_points: usize,
+    /// Find the bonds between fragments (shared cap area, centroid, normal) and write them
+    /// into each object's glTF node `extras` (`shardkit_bonds`) and into OUTPUT.bonds.json.
+    #[arg(long)]
+    pub bonds: bool,
     /// Write an exploded preview PNG here (for a folder input: a folder of PNGs).
     #[arg(long)]
     pub preview: Option<PathBuf>,
@@ -95,6 +101,10 @@ pub struct JobResult {
     pub check_ms: f64,
     /// Time spent breaking the checked solids, in ms (the check not included).
     pub fracture_ms: f64,
+    /// Each object's bonds (empty unless `--bonds`).
+    pub bonds: Vec<Vec<Bond>>,
+    /// Time spent finding bonds, in ms.
+    pub bonds_ms: f64,
     /// Time spent writing the output file, in ms.
     pub write_ms: f64,
     /// The output file's size and node count.
@@ -214,6 +224,7 @@ pub fn run_job(
     let single = targets.len() == 1;
     let (mut check_ms, mut fracture_ms) = (0.0, 0.0);
     let mut objects = Vec::new();
+    let (mut bonds, mut bonds_ms) = (Vec::new(), 0.0);
     for (name, mesh) in targets {
         let start = Instant::now();
         let solid = Solid::with_options(mesh, &shardkit::SolidOptions { weld }).map_err(|e| {
@@ -244,6 +255,14 @@ pub fn run_job(
             };
             format!("{input}:{what} {e}")
         })?;
+        if args.bonds {
+            let start = Instant::now();
+            let meshes: Vec<&shardkit::Mesh> = frags.iter().map(Fragment::mesh).collect();
+            bonds.push(fragment_bonds(&meshes, &BondOptions::default()));
+            bonds_ms += start.elapsed().as_secs_f64() * 1e3;
+        } else {
+            bonds.push(Vec::new());
+        }
         objects.push((name, frags));
     }
     let piece_name = |object: &str, i: usize| {
@@ -257,7 +276,7 @@ pub fn run_job(
     let mut written = None;
     if let Some(out) = output {
         let mut groups = Vec::new();
-        for (name, frags) in &objects {
+        for ((name, frags), object_bonds) in objects.iter().zip(&bonds) {
             let mut pieces = Vec::new();
             for (i, f) in frags.iter().enumerate() {
                 let colliders = if args.colliders {
@@ -286,10 +305,14 @@ pub fn run_job(
             groups.push(Group {
                 name: name.clone(),
                 pieces,
+                bonds: object_bonds.clone(),
             });
         }
         let t = Instant::now();
         written = Some(write_pieces(out, &groups, &scene).map_err(|e| e.to_string())?);
+        if args.bonds {
+            write_bonds_sidecar(out, &groups)?;
+        }
         write_ms = t.elapsed().as_secs_f64() * 1e3;
     }
     if let Some(png) = preview {
@@ -305,9 +328,36 @@ pub fn run_job(
         objects,
         check_ms,
         fracture_ms,
+        bonds,
+        bonds_ms,
         write_ms,
         written,
     })
+}
+
+/// Where `--bonds` writes the bonds beside `output`: `output` with `.bonds.json` added.
+pub fn bonds_sidecar(output: &Path) -> PathBuf {
+    let mut name = output.as_os_str().to_owned();
+    name.push(".bonds.json");
+    PathBuf::from(name)
+}
+
+/// Writes each group's pieces and bonds to [`bonds_sidecar`]`(output)`.
+fn write_bonds_sidecar(output: &Path, groups: &[Group]) -> Result<(), String> {
+    let objects: Vec<Value> = groups
+        .iter()
+        .map(|g| {
+            json!({
+                "name": g.name,
+                "pieces": g.pieces.iter().map(|p| p.name.clone()).collect::<Vec<_>>(),
+                "bonds": bonds_json(g),
+            })
+        })
+        .collect();
+    let path = bonds_sidecar(output);
+    let text = serde_json::to_string_pretty(&json!({ "objects": objects }))
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))
 }
 
 /// The JSON record of a finished job.
@@ -322,6 +372,8 @@ pub fn job_json(input: &str, args: &FractureArgs, output: Option<&Path>, r: &Job
         "check_ms": r.check_ms,
         "fracture_ms": r.fracture_ms,
         "write_ms": r.write_ms,
+        "bonds": args.bonds.then(|| r.bonds.iter().map(Vec::len).sum::<usize>()),
+        "bonds_ms": args.bonds.then_some(r.bonds_ms),
         "output": output.map(|o| o.display().to_string()),
         "output_bytes": r.written.map(|w| w.bytes),
         "output_nodes": r.written.map(|w| w.nodes),
@@ -368,6 +420,17 @@ pub fn fracture_one(
                 w.bytes,
                 w.nodes,
                 r.write_ms
+            );
+        }
+        if args.bonds {
+            outln!(
+                "  {} bonds in {:.3} ms{}",
+                r.bonds.iter().map(Vec::len).sum::<usize>(),
+                r.bonds_ms,
+                output.map_or(String::new(), |o| format!(
+                    ", written to {}",
+                    bonds_sidecar(o).display()
+                ))
             );
         }
         if let Some(p) = &args.preview {

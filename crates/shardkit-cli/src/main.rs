@@ -392,6 +392,7 @@ fn repair(input: &str, output: &Path, options: &RepairOptions, json: bool) -> Re
                 colliders: Vec::new(),
             })
             .collect(),
+        bonds: Vec::new(),
     };
     write_pieces(output, &[group], &scene).map_err(|e| e.to_string())?;
     let results: Vec<(&Object, MeshReport)> = scene
@@ -504,6 +505,7 @@ fn slice(
                     colliders: Vec::new(),
                 })
                 .collect(),
+            bonds: Vec::new(),
         };
         write_pieces(out, &[group], &scene).map_err(|e| e.to_string())?;
     }

@@ -771,3 +771,102 @@ fn fragments_made_by_the_cli_swap_in_for_the_object_in_the_world() {
     }
     assert!(w.objects().all(|o| o.pose.0.iter().all(|x| x.is_finite())));
 }
+
+/// The JSON chunk of a `.glb` file.
+fn glb_json(path: &std::path::Path) -> serde_json::Value {
+    let bytes = std::fs::read(path).unwrap();
+    assert_eq!(&bytes[..4], b"glTF");
+    let len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
+    serde_json::from_slice(&bytes[20..20 + len]).unwrap()
+}
+
+#[test]
+fn fracture_bonds_go_to_the_glb_and_its_sidecar() {
+    // One cut through the unit cube's centre across x: one bond, the 1 × 1 section.
+    let out = out_dir("bonds").join("cube.glb");
+    let o = shardkit(&[
+        "fracture",
+        "builtin:cube",
+        "--pieces",
+        "2",
+        "--axes",
+        "x",
+        "--bonds",
+        "-o",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["bonds"], 1, "{v}");
+    let sidecar: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.with_extension("glb.bonds.json")).unwrap())
+            .unwrap();
+    let object = &sidecar["objects"][0];
+    let bond = &object["bonds"][0];
+    assert_eq!(
+        bond["pieces"],
+        serde_json::json!(["fragment_0", "fragment_1"])
+    );
+    assert!(
+        (bond["area"].as_f64().unwrap() - 1.0).abs() < 1e-9,
+        "{bond}"
+    );
+    let normal: Vec<f64> = bond["normal"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert!(
+        (normal[0].abs() - 1.0).abs() < 1e-9 && normal[1].abs() < 1e-9,
+        "{bond}"
+    );
+    // The same bonds sit in the group node's extras.
+    let gltf = glb_json(&out);
+    let group = gltf["nodes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|n| n["extras"]["shardkit_bonds"].is_array())
+        .expect("a node with bonds");
+    assert_eq!(group["extras"]["shardkit_bonds"], object["bonds"]);
+    // Many pieces: every bond names two pieces of the object.
+    let out = out_dir("bonds").join("bunny.glb");
+    let o = shardkit(&[
+        "fracture",
+        "builtin:bunny",
+        "--method",
+        "voronoi",
+        "--pieces",
+        "12",
+        "--bonds",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains(" bonds in "), "{text}");
+    let sidecar: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.with_extension("glb.bonds.json")).unwrap())
+            .unwrap();
+    let object = &sidecar["objects"][0];
+    let names: Vec<&str> = object["pieces"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p.as_str().unwrap())
+        .collect();
+    let bonds = object["bonds"].as_array().unwrap();
+    assert!(
+        bonds.len() >= names.len() - 1,
+        "{} bonds for {} pieces",
+        bonds.len(),
+        names.len()
+    );
+    for b in bonds {
+        for p in b["pieces"].as_array().unwrap() {
+            assert!(names.contains(&p.as_str().unwrap()), "{b}");
+        }
+    }
+}

@@ -10,6 +10,11 @@
 //! (the suffix that Godot imports as a convex collision shape only) with a mesh of
 //! positions and indices and `"extras": {"collider": "convex"}`. UVs are written with
 //! the glTF convention (v down): `v' = 1 - v`.
+//!
+//! A group's bonds (from `shardkit::fragment_bonds` and `anchor_bonds`) go into its node's
+//! `extras` as `"shardkit_bonds": [{"pieces": ["fragment_0", "fragment_3"], "area": …,
+//! "centroid": [x, y, z], "normal": [x, y, z]}, …]`, with pieces named as their nodes are
+//! and `"world"` for an anchor; the normal points from the first piece to the second.
 
 use crate::atomic::write_atomic;
 use crate::error::{WriteError, WriteErrorKind};
@@ -19,7 +24,7 @@ use base64::Engine as _;
 use gltf::json;
 use json::validation::{Checked::Valid, USize64};
 use serde_json::json as value;
-use shardkit::{Mesh, INSIDE_MATERIAL};
+use shardkit::{Bond, Mesh, INSIDE_MATERIAL, WORLD};
 use std::collections::BTreeMap;
 use std::io::Write as _;
 use std::path::Path;
@@ -62,6 +67,10 @@ pub struct Group<'a> {
     pub name: String,
     /// Its children.
     pub pieces: Vec<Piece<'a>>,
+    /// Bonds between its pieces (by index into `pieces`; [`shardkit::WORLD`] for the
+    /// world), written to the parent node's `extras` as `shardkit_bonds` (see the module
+    /// documentation); none writes nothing.
+    pub bonds: Vec<Bond>,
 }
 
 /// The size of what [`write_gltf`] wrote.
@@ -177,11 +186,16 @@ impl Builder {
                 stats.nodes += 1 + p.colliders.len();
                 stats.triangles += p.mesh.triangle_count();
             }
-            scene_nodes.push(self.root.push(json::Node {
-                name: Some(g.name.clone()),
-                children: Some(children),
-                ..Default::default()
-            }));
+            scene_nodes.push(
+                self.root.push(json::Node {
+                    name: Some(g.name.clone()),
+                    children: Some(children),
+                    extras: (!g.bonds.is_empty())
+                        .then(|| extras(value!({ BONDS_KEY: bonds_json(g) })))
+                        .flatten(),
+                    ..Default::default()
+                }),
+            );
             stats.nodes += 1;
         }
         let s = self.root.push(json::Scene {
@@ -467,6 +481,37 @@ impl Builder {
             ..Default::default()
         })
     }
+}
+
+/// The `extras` key of a group's bonds.
+pub const BONDS_KEY: &str = "shardkit_bonds";
+
+/// A group's bonds as JSON: pieces by name (`"world"` for an anchor).
+pub fn bonds_json(group: &Group) -> serde_json::Value {
+    let name = |i: u32| {
+        if i == WORLD {
+            "world".to_owned()
+        } else {
+            group
+                .pieces
+                .get(i as usize)
+                .map_or_else(|| format!("piece_{i}"), |p| p.name.clone())
+        }
+    };
+    serde_json::Value::Array(
+        group
+            .bonds
+            .iter()
+            .map(|b| {
+                value!({
+                    "pieces": [name(b.fragments[0]), name(b.fragments[1])],
+                    "area": b.area,
+                    "centroid": b.centroid,
+                    "normal": b.normal,
+                })
+            })
+            .collect(),
+    )
 }
 
 /// The mesh's normals made unit length (glTF requires it); a zero or broken normal

@@ -25,7 +25,7 @@
 //!     colliders: Vec::new(),
 //! }).collect();
 //! let path = std::env::temp_dir().join(format!("shardkit-doc-{}.glb", std::process::id()));
-//! write_gltf(&path, &[Group { name: "torus".into(), pieces }], &scene).unwrap();
+//! write_gltf(&path, &[Group { name: "torus".into(), pieces, bonds: Vec::new() }], &scene).unwrap();
 //! let back = read_scene(&path).unwrap();
 //! assert_eq!(back.objects.len(), fragments.len());
 //! # std::fs::remove_file(&path).unwrap();
@@ -47,7 +47,7 @@ mod scene;
 pub use atomic::{remove_stale_temporaries, TEMP_SUFFIX};
 pub use error::{ReadError, ReadErrorKind, WriteError, WriteErrorKind};
 pub use gltf_read::read_gltf;
-pub use gltf_write::{write_gltf, FragmentInfo, Group, Piece, WriteStats};
+pub use gltf_write::{bonds_json, write_gltf, FragmentInfo, Group, Piece, WriteStats, BONDS_KEY};
 pub use obj::{read_obj, write_obj};
 pub use ply::read_ply;
 pub use preview::{render_preview, write_preview, Picture, PreviewOptions};

@@ -144,6 +144,7 @@ fn truncated_and_garbled_glb_files_fail_clearly() {
         &[Group {
             name: "g".into(),
             pieces: vec![piece],
+            bonds: Vec::new(),
         }],
         &Scene::single("c", cube.clone()),
     )

@@ -106,6 +106,7 @@ fn obj_to_glb_to_reader_keeps_fragments_closed_volumes_materials_and_uvs() {
             let group = Group {
                 name: "torus".into(),
                 pieces: pieces(&frags, ext == "glb"),
+                bonds: Vec::new(),
             };
             let stats = write_gltf(&path, &[group], &scene).unwrap();
             assert_eq!(
@@ -149,6 +150,7 @@ fn bunny_fragments_at_awkward_scales_read_back_closed() {
             &[Group {
                 name: "bunny".into(),
                 pieces: pieces(&frags, false),
+                bonds: Vec::new(),
             }],
             &scene,
         )
@@ -174,6 +176,7 @@ fn node_transforms_are_applied_and_mirrors_flip_the_winding() {
         &[Group {
             name: "g".into(),
             pieces: vec![piece],
+            bonds: Vec::new(),
         }],
         &scene,
     )
@@ -281,6 +284,7 @@ fn several_objects_and_materials_survive_obj_and_gltf() {
                 colliders: Vec::new(),
             })
             .collect(),
+        bonds: Vec::new(),
     };
     write_gltf(&glb, &[group], &scene).unwrap();
     let back = read_scene(&glb).unwrap();
