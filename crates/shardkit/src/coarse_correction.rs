@@ -17,6 +17,7 @@
 //! densely (aggregates hold about 64 nodes, so a 1,000-node structure gives a system of
 //! about 160 unknowns).
 
+use crate::cholesky;
 use crate::plane::cross;
 
 /// Aggregates of about this many nodes.
@@ -73,7 +74,10 @@ impl CoarseSpace {
         for bond in bonds {
             assemble(&mut k, dim, bond, &aggregate, &centres);
         }
-        let factor = cholesky(k, dim)?;
+        let mut factor = k;
+        if !cholesky::factor(&mut factor, dim, REGULARISATION, 0.0) {
+            return None;
+        }
         Some(CoarseSpace {
             aggregate,
             offset,
@@ -99,7 +103,7 @@ impl CoarseSpace {
                 c[base + 3 + k] += ri[3 + k] + t[k];
             }
         }
-        solve(&self.factor, self.dim, c);
+        cholesky::solve(&self.factor, self.dim, c);
         for ((zi, &a), d) in z.iter_mut().zip(&self.aggregate).zip(&self.offset) {
             if a == u32::MAX {
                 continue;
@@ -223,55 +227,6 @@ fn add_block(k: &mut [f64], dim: usize, row: u32, col: u32, block: &[[f64; 6]; 6
     for (i, line) in block.iter().enumerate() {
         for (j, v) in line.iter().enumerate() {
             k[(r0 + i) * dim + c0 + j] += sign * v;
-        }
-    }
-}
-
-/// The lower Cholesky factor of the symmetric `dim × dim` matrix `k` (row by row), after
-/// the regularisation of its diagonal; `None` if it still does not factor.
-fn cholesky(mut k: Vec<f64>, dim: usize) -> Option<Vec<f64>> {
-    let largest = (0..dim).map(|i| k[i * dim + i]).fold(0.0, f64::max);
-    for i in 0..dim {
-        k[i * dim + i] += REGULARISATION * largest;
-    }
-    for j in 0..dim {
-        let mut d = k[j * dim + j];
-        for l in 0..j {
-            d -= k[j * dim + l] * k[j * dim + l];
-        }
-        if d.is_nan() || d <= 0.0 {
-            return None;
-        }
-        let d = d.sqrt();
-        k[j * dim + j] = d;
-        for i in j + 1..dim {
-            let mut s = k[i * dim + j];
-            for l in 0..j {
-                s -= k[i * dim + l] * k[j * dim + l];
-            }
-            k[i * dim + j] = s / d;
-        }
-    }
-    for i in 0..dim {
-        for j in i + 1..dim {
-            k[i * dim + j] = 0.0;
-        }
-    }
-    Some(k)
-}
-
-/// Solves `L·Lᵀ·x = b` in place.
-fn solve(l: &[f64], dim: usize, b: &mut [f64]) {
-    for i in 0..dim {
-        let row = &l[i * dim..i * dim + i];
-        let s: f64 = row.iter().zip(&b[..i]).map(|(a, x)| a * x).sum();
-        b[i] = (b[i] - s) / l[i * dim + i];
-    }
-    for i in (0..dim).rev() {
-        b[i] /= l[i * dim + i];
-        let bi = b[i];
-        for (x, a) in b[..i].iter_mut().zip(&l[i * dim..i * dim + i]) {
-            *x -= a * bi;
         }
     }
 }

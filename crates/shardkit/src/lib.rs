@@ -36,6 +36,7 @@
 mod anchors;
 mod bonds;
 mod cdt;
+mod cholesky;
 mod coarse_correction;
 #[cfg(feature = "hulls")]
 mod containing_hull;

@@ -30,6 +30,7 @@
 //! Arithmetic is `f64`, in a fixed order: the same inputs give the same bits on every
 //! target.
 
+use crate::cholesky;
 use crate::coarse_correction::{CoarseBond, CoarseSpace};
 use crate::mass_properties::MassProperties;
 use crate::plane::{add, cross, dot, norm, scale, sub};
@@ -444,7 +445,7 @@ impl StressSolver {
             }
         }
         for (i, sum) in sums.iter().enumerate() {
-            let inverse = cholesky6(sum).map(|l| inverse6(&l));
+            let inverse = inverse6(sum);
             self.bonded[i] = inverse.is_some();
             self.blocks[i] = inverse.unwrap_or([0.0; 36]);
         }
@@ -870,64 +871,23 @@ fn add_coupling_block(m: &mut [f64; 36], r: [f64; 3]) {
     }
 }
 
-/// Index of `(i, j)`, `j <= i`, in a packed lower triangle.
-#[inline]
-fn tri(i: usize, j: usize) -> usize {
-    i * (i + 1) / 2 + j
-}
-
-/// The Cholesky factor of a symmetric 6×6 matrix, or `None` when it is not positive
+/// The inverse of a node's 6×6 block (row by row), or `None` when it is not positive
 /// definite (to rounding).
-fn cholesky6(m: &[f64; 36]) -> Option<[f64; 21]> {
-    let mut l = [0.0f64; 21];
-    for i in 0..6 {
-        for j in 0..=i {
-            let mut s = m[i * 6 + j];
-            for k in 0..j {
-                s -= l[tri(i, k)] * l[tri(j, k)];
-            }
-            if i == j {
-                if s.is_nan() || s <= 1e-12 * m[i * 6 + i].abs() {
-                    return None;
-                }
-                l[tri(i, i)] = s.sqrt();
-            } else {
-                l[tri(i, j)] = s / l[tri(j, j)];
-            }
-        }
+fn inverse6(m: &[f64; 36]) -> Option<[f64; 36]> {
+    let mut l = *m;
+    if !cholesky::factor(&mut l, 6, 0.0, 1e-12) {
+        return None;
     }
-    Some(l)
-}
-
-fn cholesky6_solve(l: &[f64; 21], b: &Vec6) -> Vec6 {
-    let mut x = *b;
-    for i in 0..6 {
-        for k in 0..i {
-            x[i] -= l[tri(i, k)] * x[k];
-        }
-        x[i] /= l[tri(i, i)];
-    }
-    for i in (0..6).rev() {
-        for k in i + 1..6 {
-            x[i] -= l[tri(k, i)] * x[k];
-        }
-        x[i] /= l[tri(i, i)];
-    }
-    x
-}
-
-/// The inverse of the matrix whose Cholesky factor is `l`, row by row.
-fn inverse6(l: &[f64; 21]) -> [f64; 36] {
-    let mut m = [0.0; 36];
+    let mut inverse = [0.0; 36];
     for j in 0..6 {
-        let mut e = [0.0; 6];
-        e[j] = 1.0;
-        let col = cholesky6_solve(l, &e);
+        let mut col = [0.0; 6];
+        col[j] = 1.0;
+        cholesky::solve(&l, 6, &mut col);
         for i in 0..6 {
-            m[i * 6 + j] = col[i];
+            inverse[i * 6 + j] = col[i];
         }
     }
-    m
+    Some(inverse)
 }
 
 /// `m⁻¹·b` for a symmetric 3×3 matrix (zero where `m` is singular).
@@ -989,13 +949,15 @@ mod tests {
     use super::*;
 
     #[test]
-    fn cholesky_solves_a_coupling_block() {
+    fn inverse_of_a_coupling_block() {
         let mut m = [0.0; 36];
         add_coupling_block(&mut m, [0.3, -0.2, 0.5]);
         add_coupling_block(&mut m, [-0.4, 0.1, 0.2]);
-        let l = cholesky6(&m).expect("two bonds at different points make the block definite");
+        let inv = inverse6(&m).expect("two bonds at different points make the block definite");
         let b = [1.0, -2.0, 0.5, 0.25, 3.0, -1.0];
-        let x = cholesky6_solve(&l, &b);
+        let x: Vec<f64> = (0..6)
+            .map(|i| (0..6).map(|j| inv[i * 6 + j] * b[j]).sum())
+            .collect();
         for i in 0..6 {
             let mx: f64 = (0..6).map(|j| m[i * 6 + j] * x[j]).sum();
             assert!((mx - b[i]).abs() < 1e-12, "row {i}: {mx} vs {}", b[i]);
@@ -1003,11 +965,11 @@ mod tests {
     }
 
     #[test]
-    fn one_bond_gives_a_singular_block_that_is_still_factored() {
+    fn one_bond_gives_a_block_that_is_still_inverted() {
         // One bond fixes all six motions of its node relative to the other end.
         let mut m = [0.0; 36];
         add_coupling_block(&mut m, [0.3, -0.2, 0.5]);
-        assert!(cholesky6(&m).is_some());
+        assert!(inverse6(&m).is_some());
     }
 
     #[test]

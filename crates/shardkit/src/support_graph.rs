@@ -110,18 +110,13 @@ impl SupportGraph {
             offsets,
             adjacent_nodes,
             adjacent_bonds,
-            island: vec![u32::MAX; node_count],
-            island_count: 0,
+            island: vec![0; node_count],
+            island_count: u32::from(node_count > 0),
             seen: vec![0; node_count],
             fill: 0,
         };
-        for node in 0..node_count as u32 {
-            if graph.island[node as usize] == u32::MAX {
-                let id = graph.island_count;
-                graph.island_count += 1;
-                graph.flood(node, |g, n| g.island[n as usize] = id);
-            }
-        }
+        // All nodes start as one island, split into its connected parts.
+        graph.split_island(0);
         Ok(graph)
     }
 
@@ -252,23 +247,6 @@ impl SupportGraph {
                     && self.seen[m as usize] != fill
                 {
                     self.seen[m as usize] = fill;
-                    stack.push(m);
-                }
-            }
-        }
-    }
-
-    fn flood(&mut self, start: u32, mut visit: impl FnMut(&mut SupportGraph, u32)) {
-        let mut stack = vec![start];
-        visit(self, start);
-        while let Some(n) = stack.pop() {
-            for k in self.offsets[n as usize] as usize..self.offsets[n as usize + 1] as usize {
-                let m = self.adjacent_nodes[k];
-                if m != WORLD
-                    && self.alive[self.adjacent_bonds[k] as usize]
-                    && self.island[m as usize] == u32::MAX
-                {
-                    visit(self, m);
                     stack.push(m);
                 }
             }

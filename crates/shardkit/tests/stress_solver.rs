@@ -113,6 +113,18 @@ fn settings(max_iterations: u32) -> StressSettings {
     }
 }
 
+/// The upward force that each bond to the world (in bond order) holds its fragment with.
+fn ground_reactions(solver: &StressSolver) -> Vec<f64> {
+    solver
+        .graph()
+        .bonds()
+        .iter()
+        .zip(solver.impulses())
+        .filter(|(b, _)| b.fragments[1] == WORLD)
+        .map(|(_, j)| j.force[1])
+        .collect()
+}
+
 fn imbalance(solver: &StressSolver, loads: &[NodeLoad]) -> f64 {
     force_imbalance(solver.graph(), solver.nodes(), solver.impulses(), loads)
 }
@@ -210,14 +222,7 @@ fn wall_with_cycles_balances_every_node_and_carries_its_weight_to_the_ground() {
     assert!(report.residual < 1e-9, "{report:?}");
     assert!(imbalance(&solver, &loads) < 1e-9);
     // The ground bonds carry the whole weight, and by symmetry the middle columns alike.
-    let ground: Vec<f64> = solver
-        .graph()
-        .bonds()
-        .iter()
-        .zip(solver.impulses())
-        .filter(|(b, _)| b.fragments[1] == WORLD)
-        .map(|(_, j)| j.force[1])
-        .collect();
+    let ground = ground_reactions(&solver);
     let total: f64 = ground.iter().sum();
     let weight = 24.0 * MASS * G;
     assert!(
@@ -700,14 +705,7 @@ fn fractured_wall_on_the_ground_stands_under_its_own_weight() {
     assert!(left < 1e-9, "imbalance {left:e}, {report:?}");
     // The ground carries the whole weight.
     let weight: f64 = solver.nodes().iter().map(|n| n.mass * G).sum();
-    let carried: f64 = solver
-        .graph()
-        .bonds()
-        .iter()
-        .zip(solver.impulses())
-        .filter(|(b, _)| b.fragments[1] == WORLD)
-        .map(|(_, j)| j.force[1])
-        .sum();
+    let carried: f64 = ground_reactions(&solver).iter().sum();
     assert!(
         (carried - weight).abs() < 1e-6 * weight,
         "{carried} vs {weight}"
