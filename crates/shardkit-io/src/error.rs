@@ -1,6 +1,7 @@
 //! Errors of reading and writing files. Every message starts with the file's path and
 //! then says where in it (line, element, accessor) and what was wrong.
 
+use crate::bonds_read::BondsError;
 use shardkit::MeshError;
 use std::fmt;
 use std::io;
@@ -60,6 +61,13 @@ pub enum ReadErrorKind {
         object: String,
         /// What `shardkit` found wrong.
         error: MeshError,
+    },
+    /// A group node's bonds (`extras.shardkit_bonds`) do not parse.
+    Bonds {
+        /// The group node's name.
+        group: String,
+        /// What was wrong with them, and in which bond.
+        error: BondsError,
     },
 }
 
@@ -141,6 +149,9 @@ impl fmt::Display for ReadError {
             ReadErrorKind::Mesh { object, error } => {
                 write!(f, "{path}: object {object:?}: {error}")
             }
+            ReadErrorKind::Bonds { group, error } => {
+                write!(f, "{path}: group {group:?}: {error}")
+            }
         }
     }
 }
@@ -150,6 +161,7 @@ impl std::error::Error for ReadError {
         match &self.kind {
             ReadErrorKind::Open(e) => Some(e),
             ReadErrorKind::Mesh { error, .. } => Some(error),
+            ReadErrorKind::Bonds { error, .. } => Some(error),
             _ => None,
         }
     }

@@ -26,9 +26,42 @@ pub(crate) const INSIDE_EXTRAS: (&str, &str) = ("shardkit", "inside");
 
 /// Reads a `.gltf` or `.glb` file as a scene.
 pub fn read_gltf(path: &Path) -> Result<Scene, ReadError> {
+    read_document(path, |document, meshes| {
+        let mut objects = Vec::new();
+        let mut taken = HashSet::new();
+        walk(path, document, |node, world| {
+            if let Some((name, mesh)) = meshes.node_mesh(path, node, world)? {
+                objects.push(Object {
+                    name: unique_name(&name, &mut taken),
+                    mesh,
+                });
+            }
+            Ok(())
+        })?;
+        if objects.is_empty() {
+            return Err(ReadError::new(path, ReadErrorKind::NoTriangles));
+        }
+        Ok(Scene {
+            objects,
+            materials: std::mem::take(&mut meshes.materials),
+            inside: meshes.inside.take(),
+        })
+    })
+}
+
+/// Reads and parses the glTF or GLB file `path` and runs `read` on its document; a panic
+/// inside (of the `gltf` crate, on a file it does not expect) becomes a
+/// [`ReadErrorKind::Parse`] error.
+pub(crate) fn read_document<T>(
+    path: &Path,
+    read: impl FnOnce(&gltf::Document, &mut Meshes) -> Result<T, ReadError>,
+) -> Result<T, ReadError> {
     let bytes = fs::read(path).map_err(|e| ReadError::new(path, ReadErrorKind::Open(e)))?;
-    let parsed = panic::catch_unwind(AssertUnwindSafe(|| read_bytes(path, &bytes)));
-    parsed.unwrap_or_else(|_| {
+    panic::catch_unwind(AssertUnwindSafe(|| {
+        let (document, mut meshes) = parse(path, &bytes)?;
+        read(&document, &mut meshes)
+    }))
+    .unwrap_or_else(|_| {
         Err(ReadError::new(
             path,
             ReadErrorKind::Parse {
@@ -69,7 +102,21 @@ fn parse_error(path: &Path, e: gltf::Error) -> ReadError {
     }
 }
 
-fn read_bytes(path: &Path, bytes: &[u8]) -> Result<Scene, ReadError> {
+/// The buffers and materials of a document: what reads a node's mesh.
+pub(crate) struct Meshes {
+    buffers: Vec<Vec<u8>>,
+    /// The outer materials, in the order of their scene indices.
+    pub(crate) materials: Vec<Material>,
+    /// The inside material, where one is marked.
+    pub(crate) inside: Option<Material>,
+    /// glTF material → scene material index.
+    material_ids: Vec<u32>,
+    /// The scene index of the material of primitives that name none, once added.
+    default_material: Option<u32>,
+}
+
+/// Parses and checks a glTF or GLB file's bytes and loads its buffers and materials.
+fn parse(path: &Path, bytes: &[u8]) -> Result<(gltf::Document, Meshes), ReadError> {
     // gltf 1.4.1 subtracts the 12-byte header from the GLB's declared length unchecked
     // (an overflow panic in debug builds): refuse a shorter length first (issue 7, found
     // by fuzzing; a panic must not be the way bad input is refused).
@@ -157,33 +204,42 @@ fn read_bytes(path: &Path, bytes: &[u8]) -> Result<Scene, ReadError> {
             materials.push(material);
         }
     }
-    let mut default_material = None;
+    let meshes = Meshes {
+        buffers,
+        materials,
+        inside,
+        material_ids,
+        default_material: None,
+    };
+    Ok((gltf.document, meshes))
+}
 
-    // Mesh nodes of the default scene (or the first, or every root node), depth first.
-    let roots: Vec<gltf::Node> = match gltf
-        .document
+/// Visits the nodes of the default scene (or the first, or every root node), depth first,
+/// each with its transform to the file's world space (`m[column][row]`); a cycle in the
+/// node hierarchy is an error.
+pub(crate) fn walk<'a>(
+    path: &Path,
+    document: &'a gltf::Document,
+    mut visit: impl FnMut(&gltf::Node<'a>, &[[f64; 4]; 4]) -> Result<(), ReadError>,
+) -> Result<(), ReadError> {
+    let roots: Vec<gltf::Node> = match document
         .default_scene()
-        .or_else(|| gltf.document.scenes().next())
+        .or_else(|| document.scenes().next())
     {
         Some(scene) => scene.nodes().collect(),
         None => {
-            let mut child = vec![false; gltf.document.nodes().len()];
-            for n in gltf.document.nodes() {
+            let mut child = vec![false; document.nodes().len()];
+            for n in document.nodes() {
                 for c in n.children() {
                     child[c.index()] = true;
                 }
             }
-            gltf.document
-                .nodes()
-                .filter(|n| !child[n.index()])
-                .collect()
+            document.nodes().filter(|n| !child[n.index()]).collect()
         }
     };
-    let node_count = gltf.document.nodes().len();
+    let node_count = document.nodes().len();
     let mut stack: Vec<(gltf::Node, [[f64; 4]; 4], usize)> =
         roots.into_iter().rev().map(|n| (n, IDENTITY, 0)).collect();
-    let mut objects = Vec::new();
-    let mut taken = HashSet::new();
     while let Some((node, parent, depth)) = stack.pop() {
         if depth > node_count {
             return Err(ReadError::invalid(
@@ -192,31 +248,56 @@ fn read_bytes(path: &Path, bytes: &[u8]) -> Result<Scene, ReadError> {
                 "the node hierarchy has a cycle",
             ));
         }
-        let world = mul(&parent, &to_f64(node.transform().matrix()));
+        let world = mul(&parent, &local_transform(&node));
         let children: Vec<gltf::Node> = node.children().collect();
         for child in children.into_iter().rev() {
             stack.push((child, world, depth + 1));
         }
-        let Some(mesh) = node.mesh() else { continue };
-        // Collision-only nodes (Godot's `-colonly`/`-convcolonly` suffixes, as this
-        // crate writes colliders) are not render geometry.
-        if node
-            .name()
-            .is_some_and(|n| n.contains("-colonly") || n.contains("-convcolonly"))
-        {
-            continue;
+        visit(&node, &world)?;
+    }
+    Ok(())
+}
+
+/// `node`'s transform to its parent's frame (`m[column][row]`).
+pub(crate) fn local_transform(node: &gltf::Node) -> [[f64; 4]; 4] {
+    to_f64(node.transform().matrix())
+}
+
+/// Whether `node` is collision only (Godot's `-colonly`/`-convcolonly` suffixes, as this
+/// crate writes colliders), not render geometry.
+fn is_collider(node: &gltf::Node) -> bool {
+    node.name()
+        .is_some_and(|n| n.contains("-colonly") || n.contains("-convcolonly"))
+}
+
+impl Meshes {
+    /// The name of `node` (else of its mesh, else `node_<index>`) and the triangles of
+    /// its mesh's primitives with `transform` applied; `None` for a node without a mesh,
+    /// a collider, or a mesh of points and lines only.
+    pub(crate) fn node_mesh(
+        &mut self,
+        path: &Path,
+        node: &gltf::Node,
+        transform: &[[f64; 4]; 4],
+    ) -> Result<Option<(String, Mesh)>, ReadError> {
+        let Some(mesh) = node.mesh() else {
+            return Ok(None);
+        };
+        if is_collider(node) {
+            return Ok(None);
         }
         let mut parts: Vec<([Option<usize>; 3], Mesh)> = Vec::new();
         for prim in mesh.primitives() {
             let at = format!("mesh {} primitive {}", mesh.index(), prim.index());
             let material = match prim.material().index() {
-                Some(k) => material_ids[k],
-                None => *default_material.get_or_insert_with(|| {
-                    materials.push(Material::plain("default"));
-                    materials.len() as u32 - 1
+                Some(k) => self.material_ids[k],
+                None => *self.default_material.get_or_insert_with(|| {
+                    self.materials.push(Material::plain("default"));
+                    self.materials.len() as u32 - 1
                 }),
             };
-            let Some(part) = read_primitive(path, &at, &prim, &buffers, &world, material)? else {
+            let Some(part) = read_primitive(path, &at, &prim, &self.buffers, transform, material)?
+            else {
                 continue;
             };
             // Primitives that share their vertex accessors (one per material, as this
@@ -241,7 +322,7 @@ fn read_bytes(path: &Path, bytes: &[u8]) -> Result<Scene, ReadError> {
             }
         }
         if parts.is_empty() {
-            continue;
+            return Ok(None);
         }
         let name = node
             .name()
@@ -250,19 +331,8 @@ fn read_bytes(path: &Path, bytes: &[u8]) -> Result<Scene, ReadError> {
             .unwrap_or_else(|| format!("node_{}", node.index()));
         let refs: Vec<&Mesh> = parts.iter().map(|(_, m)| m).collect();
         let mesh = crate::scene::concat(&refs).map_err(|e| ReadError::mesh(path, &name, e))?;
-        objects.push(Object {
-            name: unique_name(&name, &mut taken),
-            mesh,
-        });
+        Ok(Some((name, mesh)))
     }
-    if objects.is_empty() {
-        return Err(ReadError::new(path, ReadErrorKind::NoTriangles));
-    }
-    Ok(Scene {
-        objects,
-        materials,
-        inside,
-    })
 }
 
 const IDENTITY: [[f64; 4]; 4] = [
@@ -438,13 +508,13 @@ fn check_accessor(
     }
 }
 
-/// One primitive's triangles in world space, or `None` for points and lines.
+/// One primitive's triangles with `transform` applied, or `None` for points and lines.
 fn read_primitive(
     path: &Path,
     at: &str,
     prim: &gltf::Primitive,
     buffers: &[Vec<u8>],
-    world: &[[f64; 4]; 4],
+    transform: &[[f64; 4]; 4],
     material: u32,
 ) -> Result<Option<Mesh>, ReadError> {
     let mode = prim.mode();
@@ -557,8 +627,8 @@ fn read_primitive(
     if indices.is_empty() {
         return Ok(None);
     }
-    // Positions to world space in f64, rounded once; normals by the inverse transpose.
-    let m = world;
+    // Positions transformed in f64, rounded once; normals by the inverse transpose.
+    let m = transform;
     let positions: Vec<[f32; 3]> = local
         .iter()
         .map(|p| {

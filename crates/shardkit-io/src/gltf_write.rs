@@ -15,6 +15,7 @@
 //! `extras` as `"shardkit_bonds": [{"pieces": ["fragment_0", "fragment_3"], "area": …,
 //! "centroid": [x, y, z], "normal": [x, y, z]}, …]`, with pieces named as their nodes are
 //! and `"world"` for an anchor; the normal points from the first piece to the second.
+//! [`crate::read_fractured`] reads the pieces and bonds back.
 
 use crate::atomic::write_atomic;
 use crate::error::{WriteError, WriteErrorKind};

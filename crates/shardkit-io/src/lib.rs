@@ -7,6 +7,10 @@
 //! where in it (line, element, accessor) and what was wrong; every write is atomic (a
 //! temporary file in the same folder, then a rename).
 //!
+//! An engine loads a pre-fractured structure with [`read_fractured`]: each group's
+//! fragments and the bonds between them ([`parse_bonds`] reads the same bonds from a
+//! `shardkit fracture --bonds` sidecar).
+//!
 //! ```
 //! use shardkit::{builtin, fracture, Method, PlanarOptions, Solid};
 //! use shardkit_io::{read_scene, write_gltf, FragmentInfo, Group, Piece, Scene};
@@ -34,7 +38,9 @@
 #![warn(missing_docs)]
 
 mod atomic;
+mod bonds_read;
 mod error;
+mod fractured_read;
 mod gltf_read;
 mod gltf_write;
 mod obj;
@@ -45,7 +51,9 @@ mod repair;
 mod scene;
 
 pub use atomic::{remove_stale_temporaries, TEMP_SUFFIX};
+pub use bonds_read::{parse_bonds, BondsError};
 pub use error::{ReadError, ReadErrorKind, WriteError, WriteErrorKind};
+pub use fractured_read::{read_fractured, Fractured};
 pub use gltf_read::read_gltf;
 pub use gltf_write::{bonds_json, write_gltf, FragmentInfo, Group, Piece, WriteStats, BONDS_KEY};
 pub use obj::{read_obj, write_obj};

@@ -1,7 +1,35 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
+use shardkit::Fragment;
+use shardkit_io::{FragmentInfo, Piece};
 use std::path::PathBuf;
+
+/// `frags` as pieces `fragment_<i>` (mass twice the volume), each with its convex hull
+/// as a collider if `colliders`.
+pub fn pieces(frags: &[Fragment], colliders: bool) -> Vec<Piece<'_>> {
+    frags
+        .iter()
+        .enumerate()
+        .map(|(i, f)| Piece {
+            name: format!("fragment_{i}"),
+            mesh: f.mesh(),
+            info: Some(FragmentInfo {
+                volume: f.mass.volume,
+                mass: 2.0 * f.mass.volume,
+                centroid: f.mass.centroid,
+                depth: f.depth,
+                id: f.id,
+                parent: f.parent,
+            }),
+            colliders: if colliders {
+                vec![f.convex_hull(32).unwrap().to_mesh().unwrap()]
+            } else {
+                Vec::new()
+            },
+        })
+        .collect()
+}
 
 /// A fresh, empty folder for one test, under the target's tmp folder (which
 /// `scripts/test-gltf.sh` validates: every GLB the tests write must pass).

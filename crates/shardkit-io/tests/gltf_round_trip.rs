@@ -3,36 +3,13 @@
 
 mod common;
 
+use common::pieces;
 use shardkit::{
     builtin, check_closed, check_degenerate, fracture, volume, Fragment, Method, PlanarOptions,
     Sites, Solid, VoronoiOptions, INSIDE_MATERIAL,
 };
-use shardkit_io::{read_obj, read_scene, write_gltf, write_obj, FragmentInfo, Group, Piece, Scene};
+use shardkit_io::{read_obj, read_scene, write_gltf, write_obj, Group, Piece, Scene};
 use std::path::Path;
-
-fn pieces<'a>(frags: &'a [Fragment], colliders: bool) -> Vec<Piece<'a>> {
-    frags
-        .iter()
-        .enumerate()
-        .map(|(i, f)| Piece {
-            name: format!("fragment_{i}"),
-            mesh: f.mesh(),
-            info: Some(FragmentInfo {
-                volume: f.mass.volume,
-                mass: 2.0 * f.mass.volume,
-                centroid: f.mass.centroid,
-                depth: f.depth,
-                id: f.id,
-                parent: f.parent,
-            }),
-            colliders: if colliders {
-                vec![f.convex_hull(32).unwrap().to_mesh().unwrap()]
-            } else {
-                Vec::new()
-            },
-        })
-        .collect()
-}
 
 /// Reads `path` back and checks it against `frags` object by object.
 fn check_read_back(path: &Path, frags: &[Fragment], with_uvs: bool) {
