@@ -19,6 +19,9 @@ fn converged_impulses_match_blasts() {
         StressSettings {
             max_iterations: 2000,
             tolerance: 1e-12,
+            // Blast's formulation: every bond carries alike.
+            area_weighted: false,
+            max_breaks: 0,
         },
     )
     .unwrap();

@@ -344,7 +344,38 @@ fn named_scenes(steps: u64) -> Result<(), String> {
             run.hash
         );
     }
+    structure_scenes(steps)
+}
 
+/// The structure scenes' bonds and stress solves (part of section 1).
+fn structure_scenes(steps: u64) -> Result<(), String> {
+    println!("\nStructure scenes (jobs off): bonds that hold after the first step and at the end, bonds broken, islands with a body at the end, the stress solves' milliseconds per step (mean and worst) and the largest residual of a solve.\n");
+    println!("| scene | bonds after step 1 | bonds at the end | broken | islands | stress ms mean | stress ms worst | worst residual |");
+    println!("|---|---|---|---|---|---|---|---|");
+    for name in SCENE_NAMES {
+        let run = run_scene(name, steps, 1).map_err(|e| format!("{name}: {e}"))?;
+        let (Some(first), Some(last)) = (run.steps.first(), run.steps.last()) else {
+            continue;
+        };
+        if first.report.bonds == 0 && last.report.bonds_broken == 0 {
+            continue;
+        }
+        let stress: Vec<f64> = run.steps.iter().map(|s| s.report.stress_ms).collect();
+        let residual = run
+            .steps
+            .iter()
+            .map(|s| s.report.residual)
+            .fold(0.0, f64::max);
+        println!(
+            "| {name} | {} | {} | {} | {} | {:.3} | {:.3} | {residual:.1e} |",
+            first.report.bonds,
+            last.report.bonds,
+            last.report.bonds_broken,
+            last.report.islands,
+            stress.iter().sum::<f64>() / stress.len() as f64,
+            max(&stress),
+        );
+    }
     Ok(())
 }
 
@@ -542,6 +573,9 @@ fn stress(steps: u64) -> Result<(), String> {
     let settings = |max_iterations| StressSettings {
         max_iterations,
         tolerance: 0.0,
+        // Blast's formulation, so that both solve the same problem.
+        area_weighted: false,
+        max_breaks: 0,
     };
     let make = |max_iterations| {
         StressSolver::new(

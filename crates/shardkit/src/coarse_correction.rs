@@ -26,10 +26,12 @@ const NODES_PER_AGGREGATE: f64 = 64.0;
 /// (whose rigid motions the bonds do not resist) still factors.
 const REGULARISATION: f64 = 1e-9;
 
-/// A bond as the coarse space sees it: its nodes, and its centroid over the length scale.
+/// A bond as the coarse space sees it: its nodes, its centroid over the length scale,
+/// and its weight in the solve.
 pub(crate) struct CoarseBond {
     pub nodes: [u32; 2],
     pub centroid: [f64; 3],
+    pub weight: f64,
 }
 
 /// Rigid aggregates of the bonded nodes and the factored coarse system.
@@ -195,12 +197,13 @@ fn assemble(k: &mut [f64], dim: usize, bond: &CoarseBond, aggregate: &[u32], cen
         ]
     };
     let sa = lever(ga);
-    add_block(k, dim, ga, ga, &h_t_h(sa, sa), 1.0);
+    let w = bond.weight;
+    add_block(k, dim, ga, ga, &h_t_h(sa, sa), w);
     if gc != u32::MAX {
         let sc = lever(gc);
-        add_block(k, dim, gc, gc, &h_t_h(sc, sc), 1.0);
-        add_block(k, dim, ga, gc, &h_t_h(sa, sc), -1.0);
-        add_block(k, dim, gc, ga, &h_t_h(sc, sa), -1.0);
+        add_block(k, dim, gc, gc, &h_t_h(sc, sc), w);
+        add_block(k, dim, ga, gc, &h_t_h(sa, sc), -w);
+        add_block(k, dim, gc, ga, &h_t_h(sc, sa), -w);
     }
 }
 

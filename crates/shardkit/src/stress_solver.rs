@@ -12,7 +12,11 @@
 //! cycles, the solver takes the least-norm one, `J = Aᵀ·y` with `(A·Aᵀ)·y = -F`, the
 //! same solution that Blast's conjugate gradients on the normal equations `AᵀA` reach,
 //! with torques measured in units of Blast's length scale (the mean lever arm), so that
-//! the norm weighs forces and torques alike.
+//! the norm weighs forces and torques alike. By default ([`StressSettings::area_weighted`])
+//! the norm weighs each bond by the inverse of its area times its health, `J = W·Aᵀ·y`
+//! with `(A·W·Aᵀ)·y = -F`, as bonds of one stiffness per unit area share a load; Blast's
+//! unweighted norm is the same with `W = I`. A break limit per step
+//! ([`StressSettings::max_breaks`]) breaks the most overstressed bonds first.
 //!
 //! `A·Aᵀ` has a 6×6 block per node, so it is solved over the nodes (six unknowns per
 //! node, not per bond) by conjugate gradients with each node's diagonal block as
@@ -110,13 +114,27 @@ pub struct StressSettings {
     pub max_iterations: u32,
     /// A solve stops once the force imbalance is below this share of the loads.
     pub tolerance: f64,
+    /// Whether a bond's share of the load grows with its area (times its health): the
+    /// impulses that balance the loads with the least `Σ |J_b|² / (area_b · health_b)`,
+    /// as bonds of equal stiffness per unit area would share it, so that a sliver bond
+    /// does not carry as much as a wide one. Off: the least `Σ |J_b|²`, Blast's
+    /// formulation, where every bond carries alike and small ones see large stresses.
+    pub area_weighted: bool,
+    /// Bonds broken by stress in one step, at most, the most overstressed first (0: no
+    /// limit). The others past their fatal limit wait for the next step's solve, in which
+    /// the load has moved off the broken ones: a lintel lets go of the wall before the
+    /// wall's sides are judged again, as a crack runs.
+    pub max_breaks: u32,
 }
 
 impl Default for StressSettings {
+    /// 25 iterations, a tolerance of 1e-6, area-weighted, no limit on breaks.
     fn default() -> Self {
         StressSettings {
             max_iterations: 25,
             tolerance: 1e-6,
+            area_weighted: true,
+            max_breaks: 0,
         }
     }
 }
@@ -238,6 +256,8 @@ pub struct StressSolver {
     levers: Vec<[[f64; 3]; 2]>,
     /// Distance between a bond's nodes' centroids (twice the lever for an anchor).
     spans: Vec<f64>,
+    /// The bonds' mean area, the unit of their weights.
+    mean_area: f64,
     health: Vec<f64>,
     /// The inverse of each node's diagonal block (the preconditioner), row by row; zero
     /// for a node with no bond that holds.
@@ -262,6 +282,7 @@ pub struct StressSolver {
 struct Link {
     nodes: [u32; 2],
     levers: [[f64; 3]; 2],
+    weight: f64,
 }
 
 /// A holding bond to the world, as the solve reads it.
@@ -269,11 +290,17 @@ struct Link {
 struct AnchorLink {
     node: u32,
     lever: [f64; 3],
+    weight: f64,
 }
 
 #[derive(Clone, Debug, Default)]
 struct Scratch {
     rhs: Vec<Vec6>,
+    /// The norm of the loads as given (before the free islands' rigid acceleration is
+    /// taken out): the scale of the residual, so that a free island whose loads nearly
+    /// balance (a slab resting on the floor) is not judged by the rounding of its tiny
+    /// right-hand side.
+    load_norm: f64,
     r: Vec<Vec6>,
     z: Vec<Vec6>,
     p: Vec<Vec6>,
@@ -293,6 +320,11 @@ impl StressSolver {
     ) -> Result<StressSolver, StressError> {
         check_inputs(&graph, &nodes, &material, &settings)?;
         let (length, levers, spans) = levers(&graph, &nodes);
+        let areas = graph.bonds().iter().map(|b| b.area);
+        let mean_area = match graph.bonds().len() {
+            0 => 1.0,
+            count => areas.sum::<f64>() / count as f64,
+        };
         let n = nodes.len();
         let b = graph.bonds().len();
         Ok(StressSolver {
@@ -314,6 +346,7 @@ impl StressSolver {
             length,
             levers,
             spans,
+            mean_area,
         })
     }
 
@@ -421,6 +454,30 @@ impl StressSolver {
         self.graph.break_bonds(&bonds)
     }
 
+    /// Takes `share` of its full health from each bond of `damage` (an impact near it,
+    /// say; shares below 0 or NaN count as 0); a bond left with none breaks. Returns the
+    /// bonds broken, by index, and the islands that split.
+    pub fn damage_bonds(&mut self, damage: &[(u32, f64)]) -> (Vec<u32>, Vec<IslandSplit>) {
+        let mut broken = Vec::new();
+        for &(b, share) in damage {
+            let Some(health) = self.health.get_mut(b as usize) else {
+                continue;
+            };
+            if *health <= 0.0 || share.is_nan() || share <= 0.0 {
+                continue;
+            }
+            *health -= share;
+            if *health <= 0.0 {
+                broken.push(b);
+            }
+            self.blocks_stale |= self.settings.area_weighted;
+        }
+        broken.sort_unstable();
+        broken.dedup();
+        let splits = self.break_bonds(&broken);
+        (broken, splits)
+    }
+
     /// The holding bonds laid out for the solve, and each node's 6×6 block of `A·Aᵀ`,
     /// inverted.
     fn factor_blocks(&mut self) {
@@ -433,14 +490,20 @@ impl StressSolver {
             }
             let [a, c] = bond.fragments;
             let [r0, r1] = self.levers[b];
-            add_coupling_block(&mut sums[a as usize], r0);
+            let weight = self.weight(b);
+            add_coupling_block(&mut sums[a as usize], r0, weight);
             if c == WORLD {
-                self.anchors.push(AnchorLink { node: a, lever: r0 });
+                self.anchors.push(AnchorLink {
+                    node: a,
+                    lever: r0,
+                    weight,
+                });
             } else {
-                add_coupling_block(&mut sums[c as usize], r1);
+                add_coupling_block(&mut sums[c as usize], r1, weight);
                 self.links.push(Link {
                     nodes: [a, c],
                     levers: [r0, r1],
+                    weight,
                 });
             }
         }
@@ -453,6 +516,16 @@ impl StressSolver {
         self.blocks_stale = false;
     }
 
+    /// Bond `b`'s weight in the solve: its area times its health over the mean area
+    /// when area-weighted, else 1.
+    fn weight(&self, b: usize) -> f64 {
+        if self.settings.area_weighted {
+            self.graph.bonds()[b].area * self.health[b] / self.mean_area
+        } else {
+            1.0
+        }
+    }
+
     /// Rigid aggregates of the nodes, coupled by the bonds that hold.
     fn coarse_space(&self) -> Option<CoarseSpace> {
         let inv = 1.0 / self.length;
@@ -463,12 +536,28 @@ impl StressSolver {
             .iter()
             .enumerate()
             .filter(|&(b, _)| self.health[b] > 0.0)
-            .map(|(_, bond)| CoarseBond {
+            .map(|(b, bond)| CoarseBond {
                 nodes: bond.fragments,
                 centroid: scale(bond.centroid, inv),
+                weight: self.weight(b),
             })
             .collect();
-        CoarseSpace::build(&centroids, &self.bonded, &bonds)
+        // Only anchored islands take part: a free island's rigid motions are the null
+        // space of the system, and an aggregate of its nodes would make the coarse matrix
+        // singular (its correction blows up in rounding), or tie it to another island.
+        let anchored = self.graph.anchored_islands();
+        let islands = self.graph.islands();
+        let taking_part: Vec<bool> = self
+            .bonded
+            .iter()
+            .zip(islands)
+            .map(|(&b, &island)| b && anchored[island as usize])
+            .collect();
+        let bonds: Vec<CoarseBond> = bonds
+            .into_iter()
+            .filter(|b| taking_part[b.nodes[0] as usize])
+            .collect();
+        CoarseSpace::build(&centroids, &taking_part, &bonds)
     }
 
     /// `-F` per node, torques over the length scale, with each free island's rigid
@@ -479,6 +568,17 @@ impl StressSolver {
             take_out_rigid_motion(&island, &self.nodes, &mut adjusted);
         }
         let inv = 1.0 / self.length;
+        let as_given = |l: &NodeLoad| {
+            let t = scale(l.torque, inv);
+            dot(l.force, l.force) + dot(t, t)
+        };
+        self.scratch.load_norm = loads
+            .iter()
+            .zip(&self.bonded)
+            .filter(|(_, &b)| b)
+            .map(|(l, _)| as_given(l))
+            .sum::<f64>()
+            .sqrt();
         self.scratch.rhs.clear();
         self.scratch
             .rhs
@@ -502,7 +602,8 @@ impl StressSolver {
             }
         }
         let rhs_norm = norm6(&s.rhs);
-        if rhs_norm == 0.0 {
+        let scale_norm = s.load_norm.max(rhs_norm);
+        if rhs_norm <= 1e-14 * scale_norm {
             self.y.iter_mut().for_each(|y| *y = [0.0; 6]);
             self.scratch = s;
             return SolveReport::default();
@@ -515,7 +616,7 @@ impl StressSolver {
         let (mut rz, mut rr) = self.precondition(&s.r, &mut s.z);
         s.p.clone_from(&s.z);
         // Below a few ulps of the loads the residual is rounding, not error.
-        let goal = self.settings.tolerance.max(1e-14) * rhs_norm;
+        let goal = self.settings.tolerance.max(1e-14) * scale_norm;
         let mut iterations = 0;
         while iterations < self.settings.max_iterations && rr.sqrt() > goal && rz > 0.0 {
             let pq = self.apply(&s.p, &mut s.q);
@@ -542,7 +643,7 @@ impl StressSolver {
         self.scratch = s;
         SolveReport {
             iterations,
-            residual: rr.sqrt() / rhs_norm,
+            residual: rr.sqrt() / scale_norm,
         }
     }
 
@@ -556,14 +657,16 @@ impl StressSolver {
             let [r0, r1] = link.levers;
             let (xa, xc) = (x[a as usize], x[c as usize]);
             let (f, t) = relative_motion(&xa, r0, Some((&xc, r1)));
-            energy += dot(f, f) + dot(t, t);
-            couple(&mut out[a as usize], r0, f, t, 1.0);
-            couple(&mut out[c as usize], r1, f, t, -1.0);
+            let w = link.weight;
+            energy += w * (dot(f, f) + dot(t, t));
+            couple(&mut out[a as usize], r0, f, t, w);
+            couple(&mut out[c as usize], r1, f, t, -w);
         }
         for anchor in &self.anchors {
             let (f, t) = relative_motion(&x[anchor.node as usize], anchor.lever, None);
-            energy += dot(f, f) + dot(t, t);
-            couple(&mut out[anchor.node as usize], anchor.lever, f, t, 1.0);
+            let w = anchor.weight;
+            energy += w * (dot(f, f) + dot(t, t));
+            couple(&mut out[anchor.node as usize], anchor.lever, f, t, w);
         }
         energy
     }
@@ -603,9 +706,10 @@ impl StressSolver {
                 let [r0, r1] = self.levers[b];
                 let other = (c != WORLD).then(|| (&self.y[c as usize], r1));
                 let (f, t) = relative_motion(&self.y[a as usize], r0, other);
+                let w = self.weight(b);
                 BondImpulse {
-                    force: f,
-                    torque: scale(t, self.length),
+                    force: scale(f, w),
+                    torque: scale(t, w * self.length),
                 }
             } else {
                 BondImpulse::default()
@@ -621,7 +725,7 @@ impl StressSolver {
     /// bonds worn and those worn through.
     fn wear(&mut self) -> (Vec<u32>, Vec<u32>) {
         let mut damaged = Vec::new();
-        let mut broken = Vec::new();
+        let mut over: Vec<(f64, u32)> = Vec::new();
         for b in 0..self.health.len() {
             if self.health[b] <= 0.0 {
                 continue;
@@ -630,12 +734,27 @@ impl StressSolver {
             if share > 0.0 {
                 damaged.push(b as u32);
                 if share >= 1.0 {
-                    broken.push(b as u32);
+                    over.push((share, b as u32));
                 } else {
                     self.health[b] *= 1.0 - share;
+                    // A worn bond carries less of the load from now on.
+                    self.blocks_stale |= self.settings.area_weighted;
                 }
             }
         }
+        let limit = self.settings.max_breaks as usize;
+        if limit > 0 && over.len() > limit {
+            // The most overstressed go first; the load moves off them before the rest
+            // are judged again at the next step.
+            over.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+            over.truncate(limit);
+            let kept: std::collections::BTreeSet<u32> = over.iter().map(|o| o.1).collect();
+            damaged.retain(|b| {
+                kept.contains(b) || overstress(&self.stresses[*b as usize], &self.material) < 1.0
+            });
+        }
+        let mut broken: Vec<u32> = over.into_iter().map(|o| o.1).collect();
+        broken.sort_unstable();
         (damaged, broken)
     }
 }
@@ -855,18 +974,18 @@ fn couple(out: &mut Vec6, r: [f64; 3], f: [f64; 3], t: [f64; 3], sign: f64) {
     }
 }
 
-/// Adds one bond's `G·Gᵀ` to a node's block, `G` mapping the bond's `(f, t)` to the node's
+/// Adds `w` times one bond's `G·Gᵀ` to a node's block, `G` mapping the bond's `(f, t)` to the node's
 /// `(f, t + r × f)`: `[[I, -[r]×], [[r]×, I + |r|²I - r·rᵀ]]`.
-fn add_coupling_block(m: &mut [f64; 36], r: [f64; 3]) {
+fn add_coupling_block(m: &mut [f64; 36], r: [f64; 3], w: f64) {
     let rx = [[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]];
     let rr = dot(r, r);
     for i in 0..3 {
-        m[i * 6 + i] += 1.0;
+        m[i * 6 + i] += w;
         for j in 0..3 {
-            m[i * 6 + 3 + j] -= rx[i][j];
-            m[(3 + i) * 6 + j] += rx[i][j];
+            m[i * 6 + 3 + j] -= w * rx[i][j];
+            m[(3 + i) * 6 + j] += w * rx[i][j];
             let eye = if i == j { 1.0 } else { 0.0 };
-            m[(3 + i) * 6 + 3 + j] += eye + rr * eye - r[i] * r[j];
+            m[(3 + i) * 6 + 3 + j] += w * (eye + rr * eye - r[i] * r[j]);
         }
     }
 }
@@ -951,8 +1070,8 @@ mod tests {
     #[test]
     fn inverse_of_a_coupling_block() {
         let mut m = [0.0; 36];
-        add_coupling_block(&mut m, [0.3, -0.2, 0.5]);
-        add_coupling_block(&mut m, [-0.4, 0.1, 0.2]);
+        add_coupling_block(&mut m, [0.3, -0.2, 0.5], 1.0);
+        add_coupling_block(&mut m, [-0.4, 0.1, 0.2], 1.0);
         let inv = inverse6(&m).expect("two bonds at different points make the block definite");
         let b = [1.0, -2.0, 0.5, 0.25, 3.0, -1.0];
         let x: Vec<f64> = (0..6)
@@ -968,7 +1087,7 @@ mod tests {
     fn one_bond_gives_a_block_that_is_still_inverted() {
         // One bond fixes all six motions of its node relative to the other end.
         let mut m = [0.0; 36];
-        add_coupling_block(&mut m, [0.3, -0.2, 0.5]);
+        add_coupling_block(&mut m, [0.3, -0.2, 0.5], 1.0);
         assert!(inverse6(&m).is_some());
     }
 

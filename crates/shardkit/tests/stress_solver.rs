@@ -110,6 +110,7 @@ fn settings(max_iterations: u32) -> StressSettings {
     StressSettings {
         max_iterations,
         tolerance: 1e-12,
+        ..Default::default()
     }
 }
 
@@ -274,6 +275,7 @@ fn warm_start_needs_no_iteration_for_the_same_loads() {
         StressSettings {
             max_iterations: 25,
             tolerance: 1e-6,
+            ..Default::default()
         },
     )
     .unwrap();
@@ -721,4 +723,91 @@ fn fractured_wall_on_the_ground_stands_under_its_own_weight() {
         solver.graph().anchored_islands().iter().all(|&a| a),
         "{step:?}"
     );
+}
+
+/// One cube on the ground by two bonds side by side, one 99 times the other's area.
+fn cube_on_two_bonds() -> (SupportGraph, Vec<StressNode>) {
+    let nodes = vec![node([0.0, 0.5, 0.0], 1.0)];
+    let bonds = vec![
+        bond(0, WORLD, [-0.25, 0.0, 0.0], [0.0, -1.0, 0.0], 0.99),
+        bond(0, WORLD, [0.25, 0.0, 0.0], [0.0, -1.0, 0.0], 0.01),
+    ];
+    (SupportGraph::new(1, bonds).unwrap(), nodes)
+}
+
+#[test]
+fn area_weighting_shares_the_load_by_area_where_blasts_shares_it_alike() {
+    let (graph, nodes) = cube_on_two_bonds();
+    let loads = gravity(&nodes);
+    let solve = |area_weighted| {
+        let settings = StressSettings {
+            area_weighted,
+            ..settings(200)
+        };
+        let mut s =
+            StressSolver::new(graph.clone(), nodes.clone(), unbreakable(), settings).unwrap();
+        s.solve(&loads).unwrap();
+        assert!(imbalance(&s, &loads) < 1e-9);
+        (ground_reactions(&s), s.stresses().to_vec())
+    };
+    let (weighted, stress) = solve(true);
+    let (alike, blast_stress) = solve(false);
+    let weight = MASS * G;
+    // By area (each bond also takes a little of the moment, so not exactly): the wide
+    // bond carries nearly all of the weight, and the two see stresses of the same order.
+    assert!((weighted[0] + weighted[1] - weight).abs() < 1e-6 * weight);
+    assert!(weighted[0] > 0.98 * weight, "{weighted:?}");
+    let c = [stress[0].compression, stress[1].compression];
+    assert!(c[1] < 1.5 * c[0], "{c:?}");
+    // Alike: half each, so the sliver sees 99 times the wide bond's stress.
+    assert!((alike[0] - alike[1]).abs() < 1e-6 * weight, "{alike:?}");
+    let ratio = blast_stress[1].compression / blast_stress[0].compression;
+    assert!((ratio - 99.0).abs() < 1e-3, "{ratio}");
+}
+
+#[test]
+fn a_break_limit_breaks_the_most_overstressed_bond_first() {
+    // A cantilever whose every bond is past its limit: with a limit of one break a step,
+    // the anchor's bond (the most stressed) goes first, and the beam then falls free
+    // with nothing left to break.
+    let (graph, nodes) = cantilever(4, 1.0);
+    let loads = gravity(&nodes);
+    let weak = StressLimits {
+        elastic: 1.0,
+        fatal: 1.0,
+    };
+    let material = StressMaterial {
+        compression: weak,
+        tension: weak,
+        shear: weak,
+    };
+    let limited = StressSettings {
+        max_breaks: 1,
+        ..settings(200)
+    };
+    let mut solver = StressSolver::new(graph.clone(), nodes.clone(), material, limited).unwrap();
+    let step = solver.step(&loads).unwrap();
+    assert_eq!(step.broken, vec![0], "{step:?}");
+    let step = solver.step(&loads).unwrap();
+    assert!(
+        step.broken.is_empty(),
+        "free, the beam carries nothing: {step:?}"
+    );
+    // Without the limit every bond breaks at once.
+    let mut all = StressSolver::new(graph, nodes, material, settings(200)).unwrap();
+    assert_eq!(all.step(&loads).unwrap().broken, vec![0, 1, 2, 3]);
+}
+
+#[test]
+fn damage_wears_bonds_and_breaks_those_worn_through() {
+    let (graph, nodes) = cantilever(3, 1.0);
+    let mut solver = StressSolver::new(graph, nodes, unbreakable(), settings(50)).unwrap();
+    let (broken, splits) = solver.damage_bonds(&[(1, 0.4), (2, f64::NAN), (9, 1.0)]);
+    assert!(broken.is_empty() && splits.is_empty());
+    assert!((solver.health()[1] - 0.6).abs() < 1e-12);
+    assert_eq!(solver.health()[2], 1.0, "NaN wears nothing");
+    let (broken, splits) = solver.damage_bonds(&[(1, 0.7), (1, 0.1)]);
+    assert_eq!(broken, vec![1]);
+    assert_eq!(splits.len(), 1, "the beam splits where it broke");
+    assert!(!solver.graph().is_alive(1));
 }
