@@ -271,13 +271,25 @@ export interface StepReport {
   activeFragments: number;
   /** Triangles over all objects. */
   triangles: number;
+  /** Bonds that hold, over all structures. */
+  bonds: number;
+  /** Bonds broken so far. */
+  bondsBroken: number;
+  /** Structure islands with a body. */
+  islands: number;
+  /** Structure islands split in this step. */
+  splits: number;
+  /** Milliseconds in the structures' stress solves. */
+  stressMs: number;
+  /** The largest share of the loads the stress solves left unbalanced. */
+  residual: number;
   fractures: FractureEvent[];
 }
 
 /** `world.info(id)`. */
 export interface ObjectInfo {
   id: number;
-  kind: 'static' | 'dynamic' | 'projectile' | 'destructible' | 'fragment';
+  kind: 'static' | 'dynamic' | 'projectile' | 'destructible' | 'fragment' | 'structure';
   /** 0 unbroken, 1 for a first fragment. */
   depth: number;
   mass: number;

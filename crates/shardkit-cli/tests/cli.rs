@@ -660,6 +660,49 @@ fn batch_over_the_shared_meshes_finishes_with_clear_errors_for_bad_files() {
     }
 }
 
+/// Issue 15: the structure scenes report their bonds in every step.
+#[test]
+fn structure_scenes_report_bonds_islands_and_stress_in_every_step() {
+    for name in ["wall-collapse", "bridge", "house", "glass-frame"] {
+        let run = || {
+            let o = shardkit(&["scene", name, "--steps", "60", "--json"]);
+            assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+            serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()
+        };
+        let a = run();
+        let steps = a["steps"].as_array().unwrap();
+        let mut alive_before = u64::MAX;
+        let mut broken_before = 0;
+        for s in steps {
+            let (alive, broken) = (
+                s["bonds"].as_u64().unwrap(),
+                s["bonds_broken"].as_u64().unwrap(),
+            );
+            assert!(alive <= alive_before, "{name}: bonds only break");
+            assert!(broken >= broken_before, "{name}: bonds_broken counts up");
+            assert!(s["islands"].as_u64().unwrap() >= 1, "{name}");
+            assert!(s["stress_ms"].as_f64().unwrap() >= 0.0);
+            let residual = s["residual"].as_f64().unwrap();
+            assert!(
+                residual.is_finite() && residual >= 0.0,
+                "{name}: {residual}"
+            );
+            assert!(s["splits"].as_u64().is_some());
+            (alive_before, broken_before) = (alive, broken);
+        }
+        assert!(
+            steps[0]["bonds"].as_u64().unwrap() > 0,
+            "{name}: bonds at the start"
+        );
+        assert!(broken_before > 0, "{name}: the shot breaks bonds");
+        assert_eq!(
+            a["hash"],
+            run()["hash"],
+            "{name}: same seed, same final state"
+        );
+    }
+}
+
 #[test]
 fn scene_prints_every_step_and_a_reproducible_hash() {
     let run = |seed: &str| {

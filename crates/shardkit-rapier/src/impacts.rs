@@ -9,6 +9,8 @@ use std::sync::Mutex;
 pub(crate) struct Hit {
     /// The collider that received the impulse.
     pub collider: ColliderHandle,
+    /// The collider that gave it (invalid for a hit made by hand).
+    pub other: ColliderHandle,
     /// Sum of the contact forces' magnitudes (Rapier's `total_force_magnitude`).
     pub force: f32,
     /// The impulse the collider's body received during the step (world frame).
@@ -95,6 +97,7 @@ impl EventHandler for HitCollector {
         let mut hits = self.hits.lock().unwrap_or_else(|e| e.into_inner());
         hits.push(Hit {
             collider: contact_pair.collider1,
+            other: contact_pair.collider2,
             force: total_force_magnitude,
             impulse: -impulse,
             point: point1,
@@ -102,6 +105,7 @@ impl EventHandler for HitCollector {
         });
         hits.push(Hit {
             collider: contact_pair.collider2,
+            other: contact_pair.collider1,
             force: total_force_magnitude,
             impulse,
             point: point2,

@@ -37,6 +37,8 @@ mod impacts;
 mod jobs;
 mod material;
 mod scenes;
+mod structure;
+mod structure_scenes;
 mod world;
 
 pub use budget::{Budgets, TinyFragments};
@@ -46,6 +48,7 @@ pub use scenes::{
     run_scene, run_scene_with_delay, scene, scene_with_delay, Scene, SceneRun, SceneStep,
     SCENE_NAMES,
 };
+pub use structure::{StructureId, StructureMaterial, StructureParts, StructureView, ANCHOR_MARGIN};
 pub use world::{
     DamageStates, DestructionWorld, FractureReport, Motion, ObjectId, ObjectKind, ObjectView,
     StepReport, WorldError, WorldEvent, WorldOptions,

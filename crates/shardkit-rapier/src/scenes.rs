@@ -4,16 +4,27 @@
 
 use crate::budget::Budgets;
 use crate::material::{Breakage, DecalStyle, Material};
+use crate::structure_scenes::structure_scene;
 use crate::world::{DestructionWorld, Motion, ObjectId, StepReport, WorldError, WorldOptions};
 use shardkit::{builtin, BreakPolicy, GlassPattern, Mesh, PatternOptions, Solid};
 use std::sync::Arc;
 
 /// The named scenes.
-pub const SCENE_NAMES: &[&str] = &["bunny-drop", "wall-shot", "glass-pane", "tower", "stress"];
+pub const SCENE_NAMES: &[&str] = &[
+    "bunny-drop",
+    "wall-shot",
+    "glass-pane",
+    "tower",
+    "stress",
+    "wall-collapse",
+    "bridge",
+    "house",
+    "glass-frame",
+];
 
 /// What a scene does at a given step.
 #[derive(Clone, Copy, Debug, PartialEq)]
-enum Action {
+pub(crate) enum Action {
     /// Fire a ball from `origin` at `velocity`.
     Fire {
         origin: [f32; 3],
@@ -75,7 +86,7 @@ pub struct SceneRun {
     pub hash: u64,
 }
 
-fn floor(world: &mut DestructionWorld) -> Result<ObjectId, WorldError> {
+pub(crate) fn floor(world: &mut DestructionWorld) -> Result<ObjectId, WorldError> {
     world.add_static_box([0.0, -0.5, 0.0], [20.0, 0.5, 20.0])
 }
 
@@ -114,6 +125,15 @@ const IDENTITY: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
 /// - `stress`: 20 crates and bunnies dropped at once, 20 pieces each (plane cuts for
 ///   crates, Voronoi cells for bunnies), under the default budgets (2 fractures a step,
 ///   400 fragments).
+/// - `wall-collapse`: a 4 × 2.5 m masonry wall of 80 bonded pieces anchored on the floor,
+///   shot at its lower middle; the bonds near the shot break, the stress solver decides
+///   what the part above does.
+/// - `bridge`: an 8 m span of 48 bonded pieces anchored at both ends, hit at its middle
+///   from above.
+/// - `house`: a floor slab, four walls and a roof, bonded where they meet, anchored on
+///   the floor; a ball knocks out a corner.
+/// - `glass-frame`: the glass pane broken ahead of time into 60 shards held by bonds and by
+///   the four bars of its frame; a ball shoots through it.
 ///
 /// # Errors
 /// [`WorldError::InvalidOption`] for an unknown name.
@@ -317,7 +337,8 @@ pub fn scene_with_delay(name: &str, seed: u64, fracture_delay: u32) -> Result<Sc
             }
             w
         }
-        _ => return Err(WorldError::InvalidOption("unknown scene name")),
+        _ => structure_scene(name, options, &mut script)
+            .ok_or(WorldError::InvalidOption("unknown scene name"))??,
     };
     Ok(Scene {
         world,

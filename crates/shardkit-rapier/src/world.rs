@@ -9,11 +9,13 @@ use crate::debris::Debris;
 use crate::impacts::{Hit, HitCollector};
 use crate::jobs::{Outcome, Running, Work};
 use crate::material::{Breakage, Material};
+use crate::structure::{StructureId, StructureState};
 use rapier3d::math::{Pose, Rotation, Vector};
 use rapier3d::prelude::*;
 use shardkit::{
     builtin, project_decal, CapOptions, CutPoint, Decal, DecalOptions, Fragment, GlassOptions,
-    InvariantError, Mesh, Method, Normals, PlanarOptions, Sites, Solid, VoronoiOptions,
+    InvariantError, Mesh, Method, Normals, PlanarOptions, Sites, Solid, StressError,
+    SupportGraphError, VoronoiOptions,
 };
 use std::collections::{BTreeMap, HashMap, VecDeque};
 use std::fmt;
@@ -35,8 +37,12 @@ pub enum ObjectKind {
     Projectile,
     /// An unbroken destructible object.
     Destructible,
-    /// A fragment of a destructible object (it may break again, under its policy).
+    /// A fragment of a destructible object (it may break again, under its policy), or a
+    /// structure's fragment whose bonds are all gone (free debris).
     Fragment,
+    /// An island of a structure's fragments held by bonds: fixed while a bond ties it to
+    /// the world.
+    Structure,
 }
 
 /// Whether a destructible object moves before it breaks.
@@ -59,6 +65,12 @@ pub enum WorldError {
     NoCollider,
     /// No object has this id.
     UnknownObject(ObjectId),
+    /// No structure has this id.
+    UnknownStructure(StructureId),
+    /// A structure's bonds do not make a support graph.
+    Bonds(SupportGraphError),
+    /// A structure's fragments or material do not make a stress solver.
+    Stress(StressError),
 }
 
 impl fmt::Display for WorldError {
@@ -68,6 +80,9 @@ impl fmt::Display for WorldError {
             WorldError::InvalidOption(what) => write!(f, "invalid option: {what}"),
             WorldError::NoCollider => write!(f, "no convex collider can be built for the mesh"),
             WorldError::UnknownObject(id) => write!(f, "no object has id {}", id.0),
+            WorldError::UnknownStructure(id) => write!(f, "no structure has id {}", id.0),
+            WorldError::Bonds(e) => write!(f, "the structure's bonds: {e}"),
+            WorldError::Stress(e) => write!(f, "the structure's stress solver: {e}"),
         }
     }
 }
@@ -206,30 +221,47 @@ pub struct StepReport {
     pub active_fragments: usize,
     /// Triangles over all objects' meshes.
     pub triangles: usize,
+    /// Bonds that hold, over all structures, after the step.
+    pub bonds: usize,
+    /// Bonds broken so far, over all structures.
+    pub bonds_broken: usize,
+    /// Structure islands with a body (debris fragments of one node included).
+    pub islands: usize,
+    /// Milliseconds in the structures' stress solves, in this step.
+    pub stress_ms: f64,
+    /// The largest force imbalance the stress solves left, as a share of the loads (0
+    /// when no structure was solved in this step).
+    pub residual: f64,
+    /// Structure islands split in this step: `object` is the island that split,
+    /// `fragments` the bodies that replace it (nothing is culled, no impulse added, and
+    /// `fracture_ms` is 0).
+    pub splits: Vec<FractureReport>,
 }
 
 /// Where a decal goes, kept in the object's frame.
 #[derive(Clone, Debug)]
-struct ObjectDecals {
-    decals: VecDeque<Decal>,
+pub(crate) struct ObjectDecals {
+    pub(crate) decals: VecDeque<Decal>,
 }
 
-struct Object {
-    kind: ObjectKind,
-    body: RigidBodyHandle,
-    colliders: Vec<ColliderHandle>,
+pub(crate) struct Object {
+    pub(crate) kind: ObjectKind,
+    pub(crate) body: RigidBodyHandle,
+    pub(crate) colliders: Vec<ColliderHandle>,
     /// Meshes drawn at the body's pose; the first is the one that breaks.
-    pieces: Vec<Arc<Fragment>>,
-    material: Option<Arc<Material>>,
+    pub(crate) pieces: Vec<Arc<Fragment>>,
+    pub(crate) material: Option<Arc<Material>>,
     /// Mass, from the pieces' exact volumes (0 for static geometry).
-    mass: f64,
+    pub(crate) mass: f64,
     /// Centre of mass in the body's frame, from the pieces' exact volumes (Rapier's own
     /// is filled in only at the body's first step).
-    local_com: Vector,
-    born: f64,
-    asleep: f32,
-    damage: Option<(Arc<DamageStates>, f32, usize)>,
-    decals: ObjectDecals,
+    pub(crate) local_com: Vector,
+    pub(crate) born: f64,
+    pub(crate) asleep: f32,
+    pub(crate) damage: Option<(Arc<DamageStates>, f32, usize)>,
+    pub(crate) decals: ObjectDecals,
+    /// The structure whose island this is.
+    pub(crate) structure: Option<StructureId>,
 }
 
 impl Object {
@@ -250,6 +282,15 @@ impl Object {
             _ => false,
         }
     }
+}
+
+/// How an object's colliders touch.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ColliderStyle {
+    pub(crate) friction: f32,
+    pub(crate) restitution: f32,
+    /// Contact forces from this on are reported as hits.
+    pub(crate) force_events: Option<f32>,
 }
 
 /// An impact waiting for its fracture.
@@ -302,25 +343,29 @@ pub struct ObjectView<'a> {
 
 /// A Rapier world whose destructible objects break at impacts.
 pub struct DestructionWorld {
-    physics: PhysicsWorld,
+    pub(crate) physics: PhysicsWorld,
     hits: HitCollector,
-    objects: BTreeMap<ObjectId, Object>,
-    by_collider: HashMap<ColliderHandle, ObjectId>,
+    pub(crate) objects: BTreeMap<ObjectId, Object>,
+    pub(crate) by_collider: HashMap<ColliderHandle, ObjectId>,
     next_id: u64,
     queue: VecDeque<Pending>,
     jobs: Vec<Job>,
-    options: WorldOptions,
-    time: f64,
+    pub(crate) options: WorldOptions,
+    pub(crate) time: f64,
     steps: u64,
-    events: Vec<WorldEvent>,
+    pub(crate) events: Vec<WorldEvent>,
     decal_count: u64,
+    pub(crate) structures: BTreeMap<StructureId, StructureState>,
+    /// The structure and node of each structure collider.
+    pub(crate) node_of: HashMap<ColliderHandle, (StructureId, u32)>,
+    pub(crate) next_structure: u64,
 }
 
 fn finite3(v: [f32; 3]) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
-fn pose_of(translation: [f32; 3], rotation: [f32; 4]) -> Result<Pose, WorldError> {
+pub(crate) fn pose_of(translation: [f32; 3], rotation: [f32; 4]) -> Result<Pose, WorldError> {
     if !finite3(translation) || !rotation.iter().all(|x| x.is_finite()) {
         return Err(WorldError::InvalidOption(
             "a pose has a NaN or infinite coordinate",
@@ -417,6 +462,9 @@ impl DestructionWorld {
             steps: 0,
             events: Vec::new(),
             decal_count: 0,
+            structures: BTreeMap::new(),
+            node_of: HashMap::new(),
+            next_structure: 1,
         })
     }
 
@@ -435,7 +483,7 @@ impl DestructionWorld {
         &self.physics
     }
 
-    fn insert(
+    pub(crate) fn insert(
         &mut self,
         kind: ObjectKind,
         body: RigidBody,
@@ -444,13 +492,40 @@ impl DestructionWorld {
         material: Option<Arc<Material>>,
         mass: f64,
     ) -> ObjectId {
+        // Report forces from half the strength on, for decals; fracture checks the
+        // strength itself.
+        let style = match &material {
+            Some(m) => ColliderStyle {
+                friction: m.friction,
+                restitution: m.restitution,
+                force_events: Some(m.strength * 0.5),
+            },
+            None => ColliderStyle {
+                friction: 0.6,
+                restitution: 0.1,
+                force_events: None,
+            },
+        };
+        self.insert_styled(kind, body, shapes, pieces, material, mass, style)
+    }
+
+    /// [`DestructionWorld::insert`] with colliders of `style`.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn insert_styled(
+        &mut self,
+        kind: ObjectKind,
+        body: RigidBody,
+        shapes: Vec<SharedShape>,
+        pieces: Vec<Arc<Fragment>>,
+        material: Option<Arc<Material>>,
+        mass: f64,
+        style: ColliderStyle,
+    ) -> ObjectId {
         let id = ObjectId(self.next_id);
         self.next_id += 1;
         let handle = self.physics.insert_body(body);
-        let (friction, restitution, threshold) = match &material {
-            Some(m) => (m.friction, m.restitution, Some(m.strength)),
-            None => (0.6, 0.1, None),
-        };
+        let (friction, restitution, threshold) =
+            (style.friction, style.restitution, style.force_events);
         let mut colliders = Vec::with_capacity(shapes.len());
         for shape in shapes {
             let mut b = ColliderBuilder::new(shape)
@@ -462,11 +537,9 @@ impl DestructionWorld {
                 b = b.collision_groups(groups).solver_groups(groups);
             }
             if let Some(t) = threshold {
-                // Report forces from half the strength on, for decals; fracture checks
-                // the strength itself.
                 b = b
                     .active_events(ActiveEvents::CONTACT_FORCE_EVENTS)
-                    .contact_force_event_threshold(t * 0.5);
+                    .contact_force_event_threshold(t);
             }
             let c = self.physics.insert_collider(b, Some(handle));
             self.by_collider.insert(c, id);
@@ -489,6 +562,7 @@ impl DestructionWorld {
                 decals: ObjectDecals {
                     decals: VecDeque::new(),
                 },
+                structure: None,
             },
         );
         self.events.push(WorldEvent::Added(id));
@@ -701,6 +775,7 @@ impl DestructionWorld {
             object,
             Hit {
                 collider: ColliderHandle::invalid(),
+                other: ColliderHandle::invalid(),
                 force,
                 impulse,
                 point: Vector::from_array(point),
@@ -818,6 +893,7 @@ impl DestructionWorld {
         report.physics_ms = t0.elapsed().as_secs_f64() * 1e3;
         self.time += self.options.dt as f64;
         let hits = self.hits.take();
+        let hits = self.step_structures(hits, &mut report);
         self.handle_hits(&hits);
         let t1 = Instant::now();
         self.finish_due_jobs(&mut report);
@@ -884,6 +960,11 @@ impl DestructionWorld {
 
     fn count(&self, r: &mut StepReport) {
         r.bodies = self.physics.bodies.len();
+        for st in self.structures.values() {
+            r.bonds += st.solver.graph().alive_bond_count();
+            r.bonds_broken += st.broken;
+            r.islands += st.objects.len();
+        }
         for o in self.objects.values() {
             if o.kind == ObjectKind::Fragment {
                 r.fragments += 1;
@@ -1276,12 +1357,16 @@ impl DestructionWorld {
         })
     }
 
-    fn remove_object(&mut self, id: ObjectId) -> bool {
+    pub(crate) fn remove_object(&mut self, id: ObjectId) -> bool {
         let Some(o) = self.objects.remove(&id) else {
             return false;
         };
         for c in &o.colliders {
             self.by_collider.remove(c);
+            self.node_of.remove(c);
+        }
+        if let Some(structure) = o.structure.and_then(|s| self.structures.get_mut(&s)) {
+            structure.objects.retain(|_, object| *object != id);
         }
         self.physics.remove_body_with_colliders(o.body, true);
         self.events.push(WorldEvent::Removed(id));
@@ -1418,6 +1503,12 @@ impl DestructionWorld {
                 .chain(b.angvel().to_array())
             {
                 h.u64(x.to_bits() as u64);
+            }
+        }
+        for (id, st) in &self.structures {
+            h.u64(id.0);
+            for health in st.solver.health() {
+                h.u64(health.to_bits());
             }
         }
         h.0

@@ -17,47 +17,63 @@ use serde_json::{json, Value};
 use shardkit_rapier::run_scene;
 use std::path::PathBuf;
 
-/// The scene, its length and its seed: a bunny dropped 3 m breaks into 32 Voronoi cells at
-/// the contact, which scatter and come to rest over the floor.
-const SCENE: &str = "bunny-drop";
-const STEPS: u64 = 240;
-const SEED: u64 = 7;
+/// Each golden: its file in `tests/goldens`, the scene, its length and its seed.
+/// `physics.json`: a bunny dropped 3 m breaks into 32 Voronoi cells at the contact, which
+/// scatter and come to rest over the floor. `structure.json` (issue 15): the masonry wall
+/// of `wall-collapse` is shot and its bonds break by impact and by load.
+const GOLDENS: [(&str, &str, u64, u64); 2] = [
+    ("physics.json", "bunny-drop", 240, 7),
+    ("structure.json", "wall-collapse", 120, 7),
+];
 
-fn golden_path() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/goldens/physics.json")
+fn golden_path(file: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/goldens")
+        .join(file)
 }
 
 #[test]
 fn physics_scene_hash_is_deterministic() {
-    let a = run_scene(SCENE, STEPS, SEED).unwrap();
-    let b = run_scene(SCENE, STEPS, SEED).unwrap();
-    assert_eq!(a.hash, b.hash, "two runs in one process differ");
-    let fractures: usize = a.steps.iter().map(|s| s.report.fractures.len()).sum();
-    assert!(fractures >= 1, "the scene must break: {fractures}");
-    let other = run_scene(SCENE, STEPS, SEED + 1).unwrap();
-    assert_ne!(a.hash, other.hash, "the hash does not see the seed");
+    for (_, scene, steps, seed) in GOLDENS {
+        let a = run_scene(scene, steps, seed).unwrap();
+        let b = run_scene(scene, steps, seed).unwrap();
+        assert_eq!(a.hash, b.hash, "{scene}: two runs in one process differ");
+        let broke: usize = a
+            .steps
+            .iter()
+            .map(|s| s.report.fractures.len() + s.report.splits.len())
+            .sum();
+        assert!(broke >= 1, "{scene}: the scene must break: {broke}");
+        let other = run_scene(scene, steps, seed + 1).unwrap();
+        assert_ne!(
+            a.hash, other.hash,
+            "{scene}: the hash does not see the seed"
+        );
+    }
 }
 
 #[cfg(feature = "enhanced-determinism")]
 #[test]
 fn physics_scene_hash_matches_the_golden() {
-    let run = run_scene(SCENE, STEPS, SEED).unwrap();
-    let hash = format!("{:016x}", run.hash);
-    let path = golden_path();
-    if std::env::var_os("SHARDKIT_BLESS").is_some() {
-        let doc = json!({
-            "about": "DestructionWorld::state_hash after run_scene(scene, steps, seed), with the \
-                      enhanced-determinism feature; written by SHARDKIT_BLESS=1 cargo test -p \
-                      shardkit-rapier --features enhanced-determinism --test goldens",
-            "scene": SCENE, "steps": STEPS, "seed": SEED, "hash": hash,
-        });
-        std::fs::write(&path, serde_json::to_string_pretty(&doc).unwrap() + "\n").unwrap();
-        eprintln!("wrote {}: {hash}", path.display());
-        return;
+    for (file, scene, steps, seed) in GOLDENS {
+        let run = run_scene(scene, steps, seed).unwrap();
+        let hash = format!("{:016x}", run.hash);
+        let path = golden_path(file);
+        if std::env::var_os("SHARDKIT_BLESS").is_some() {
+            let doc = json!({
+                "about": "DestructionWorld::state_hash after run_scene(scene, steps, seed), with the \
+                          enhanced-determinism feature; written by SHARDKIT_BLESS=1 cargo test -p \
+                          shardkit-rapier --features enhanced-determinism --test goldens",
+                "scene": scene, "steps": steps, "seed": seed, "hash": hash,
+            });
+            std::fs::write(&path, serde_json::to_string_pretty(&doc).unwrap() + "\n").unwrap();
+            eprintln!("wrote {}: {hash}", path.display());
+            continue;
+        }
+        let doc: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        assert_eq!(doc["scene"], scene);
+        assert_eq!(doc["steps"], steps);
+        assert_eq!(doc["seed"], seed);
+        assert_eq!(doc["hash"], hash, "the {file} golden changed");
     }
-    let doc: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
-    assert_eq!(doc["scene"], SCENE);
-    assert_eq!(doc["steps"], STEPS);
-    assert_eq!(doc["seed"], SEED);
-    assert_eq!(doc["hash"], hash, "the physics golden changed");
 }

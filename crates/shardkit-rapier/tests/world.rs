@@ -89,7 +89,7 @@ fn check_sane_where(
 }
 
 fn check_fracture_conserves(r: &StepReport, what: &str) {
-    for f in &r.fractures {
+    for f in r.fractures.iter().chain(&r.splits) {
         let total = f.mass_after + f.culled_mass;
         assert!(
             (total - f.mass_before).abs() <= 1e-5 * f.mass_before,
@@ -124,7 +124,8 @@ fn every_scene_stays_finite_above_the_floor_and_conserves_mass_and_momentum() {
         let mut fractures = 0;
         for _ in 0..240 {
             let r = s.step();
-            fractures += r.fractures.len();
+            // A structure's bonds breaking counts as a fracture.
+            fractures += r.fractures.len() + r.splits.len() + usize::from(r.bonds_broken > 0);
             check_fracture_conserves(&r, name);
             check_sane(&s.world, name, 0.25);
         }

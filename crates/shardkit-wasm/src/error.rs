@@ -101,14 +101,15 @@ impl From<shardkit::CutError> for BindError {
 
 impl From<shardkit_rapier::WorldError> for BindError {
     /// The world's message; the kind by its variant: a mesh that is not a solid is an
-    /// [`ErrorKind::Invariant`], a bad value an [`ErrorKind::Options`], the rest
+    /// [`ErrorKind::Invariant`], a bad value (bad bonds or stress settings too) an
+    /// [`ErrorKind::Options`], the rest
     /// [`ErrorKind::World`].
     fn from(e: shardkit_rapier::WorldError) -> BindError {
         use shardkit_rapier::WorldError as W;
         let kind = match e {
             W::Mesh(_) => ErrorKind::Invariant,
-            W::InvalidOption(_) => ErrorKind::Options,
-            W::NoCollider | W::UnknownObject(_) => ErrorKind::World,
+            W::InvalidOption(_) | W::Bonds(_) | W::Stress(_) => ErrorKind::Options,
+            W::NoCollider | W::UnknownObject(_) | W::UnknownStructure(_) => ErrorKind::World,
         };
         BindError::new(kind, e.to_string())
     }

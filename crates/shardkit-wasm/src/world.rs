@@ -502,6 +502,15 @@ impl World {
         self.world().state_hash()
     }
 
+    /// The structures' bonds that hold, as line segments: six numbers each, one end then
+    /// the other (world frame).
+    #[wasm_bindgen(js_name = bondSegments)]
+    pub fn bond_segments(&self) -> Vec<f32> {
+        let mut out = Vec::new();
+        self.world().write_bond_segments(&mut out);
+        out
+    }
+
     /// The largest coordinate (in magnitude) a position or mesh vertex may have.
     #[wasm_bindgen(js_name = maxCoordinate)]
     pub fn max_coordinate() -> f64 {

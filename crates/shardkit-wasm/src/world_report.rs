@@ -37,6 +37,7 @@ pub fn kind_name(kind: ObjectKind) -> &'static str {
         ObjectKind::Projectile => "projectile",
         ObjectKind::Destructible => "destructible",
         ObjectKind::Fragment => "fragment",
+        ObjectKind::Structure => "structure",
     }
 }
 
@@ -121,6 +122,20 @@ pub struct StepReport {
     pub active_fragments: usize,
     /// Triangles over all objects' meshes.
     pub triangles: usize,
+    /// Bonds that hold, over all structures.
+    pub bonds: usize,
+    /// Bonds broken so far, over all structures.
+    #[wasm_bindgen(js_name = bondsBroken)]
+    pub bonds_broken: usize,
+    /// Structure islands with a body.
+    pub islands: usize,
+    /// Structure islands split in this step.
+    pub splits: usize,
+    /// Milliseconds in the structures' stress solves.
+    #[wasm_bindgen(js_name = stressMs)]
+    pub stress_ms: f64,
+    /// The largest share of the loads that the stress solves left unbalanced.
+    pub residual: f64,
     fractures: Vec<FractureReport>,
 }
 
@@ -147,6 +162,12 @@ impl From<&shardkit_rapier::StepReport> for StepReport {
             fragments: r.fragments,
             active_fragments: r.active_fragments,
             triangles: r.triangles,
+            bonds: r.bonds,
+            bonds_broken: r.bonds_broken,
+            islands: r.islands,
+            splits: r.splits.len(),
+            stress_ms: r.stress_ms,
+            residual: r.residual,
             fractures: r.fractures.iter().map(FractureReport::from).collect(),
         }
     }
@@ -197,7 +218,8 @@ pub struct ObjectInfo {
 
 #[wasm_bindgen]
 impl ObjectInfo {
-    /// `"static"`, `"dynamic"`, `"projectile"`, `"destructible"` or `"fragment"`.
+    /// `"static"`, `"dynamic"`, `"projectile"`, `"destructible"`, `"fragment"` or
+    /// `"structure"`.
     #[wasm_bindgen(getter)]
     pub fn kind(&self) -> String {
         self.kind.to_string()

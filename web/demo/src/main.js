@@ -10,7 +10,7 @@ import { runScene } from './physics.js';
 import * as damage from './scenes/damage.js';
 import * as decals from './scenes/decals.js';
 import * as fracture from './scenes/fracture.js';
-import { bunnyDrop, glass, stress, tower, voronoi } from './scenes/named.js';
+import { bridge, bunnyDrop, glass, glassFrame, house, stress, tower, voronoi, wallCollapse } from './scenes/named.js';
 import * as prefractured from './scenes/prefractured.js';
 
 /** The scenes, by the name `?scene=` takes; the first is the default. */
@@ -24,6 +24,10 @@ const SCENES = {
   tower,
   stress,
   'bunny-drop': bunnyDrop,
+  'wall-collapse': wallCollapse,
+  bridge,
+  house,
+  'glass-frame': glassFrame,
 };
 
 /** What the browser tests read: counts, timings and errors (see test/browser.test.mjs). */

@@ -1,7 +1,7 @@
 // The loop every scene shares: the scene builds a World (shardkit's physics); each frame
 // steps it; a click shoots a ball from the camera (default) or breaks what is under the
 // cursor; the panel sets the options, the HUD and `window.__shardkit` show the counts.
-import { Box3, Raycaster, Vector2, Vector3 } from 'three';
+import { Box3, BufferAttribute, BufferGeometry, LineBasicMaterial, LineSegments, Raycaster, Vector2, Vector3 } from 'three';
 import { World } from 'shardkit';
 import { createStage, demoMaterials } from './stage.js';
 
@@ -78,6 +78,9 @@ export async function runScene(module, { renderer, canvas, panel, status, params
     builds: 0,
     frameLog: [],
     hudLines: [],
+    bonds: null,
+    bondsBroken: 0,
+    islands: 0,
   });
 
   function say(e) {
@@ -94,6 +97,7 @@ export async function runScene(module, { renderer, canvas, panel, status, params
     status.hudLines = [
       ...(module.showsDecals ? [`decals     ${status.decals}`] : []),
       ...(status.damageModel !== null ? [`damage     model ${status.damageModel} of 2`] : []),
+      ...(status.bonds !== null ? [`bonds      ${status.bonds} hold, ${status.bondsBroken} broken, ${status.islands} islands`] : []),
       ...(module.hudLines?.() ?? []),
     ];
   }
@@ -139,11 +143,31 @@ export async function runScene(module, { renderer, canvas, panel, status, params
       status.lastColliderMs = f.colliderMs;
     });
     status.damageModel = module.damage ? 0 : null;
+    status.bonds = null;
     scene.add(world.root);
     countKinds();
     status.builds++;
   }
   panel.button('reset', () => reset());
+  // The structures' bonds that hold, drawn as lines from fragment to fragment (and to the
+  // anchor for a bond to the world) when toggled on (or `?bonds=1`).
+  const bondLines = new LineSegments(new BufferGeometry(), new LineBasicMaterial({ color: 0xffd040, depthTest: false }));
+  bondLines.renderOrder = 10;
+  bondLines.visible = params.get('bonds') === '1';
+  scene.add(bondLines);
+  status.bondSegments = 0;
+  function drawBonds() {
+    if (!bondLines.visible || !world) return;
+    const segments = world.bondSegments();
+    bondLines.geometry.setAttribute('position', new BufferAttribute(segments, 3));
+    bondLines.geometry.computeBoundingSphere();
+    status.bondSegments = segments.length / 6;
+  }
+  panel.button('bonds', () => {
+    bondLines.visible = !bondLines.visible;
+    status.bondSegments = 0;
+    drawBonds();
+  });
   panel.onChange((label) => {
     if (label !== 'click' && label !== 'ball speed') reset();
   });
@@ -263,7 +287,13 @@ export async function runScene(module, { renderer, canvas, panel, status, params
         stepMs += r.physicsMs + r.fractureMs;
         status.fragments = r.fragments;
         status.triangles = r.triangles;
+        if (r.bonds > 0 || r.bondsBroken > 0) {
+          status.bonds = r.bonds;
+          status.bondsBroken = r.bondsBroken;
+          status.islands = r.islands;
+        }
       }
+      drawBonds();
       status.steps += reports.length;
       status.frameLog.push({ dt, stepMs, steps: reports.length, fragments: status.fragments });
       if (status.frameLog.length > FRAME_LOG) status.frameLog.shift();

@@ -27,7 +27,7 @@ const ARGS = [
   '--no-first-run',
 ];
 const WAIT = { timeout: 60_000 };
-const SCENES = ['fracture', 'decals', 'damage', 'prefractured', 'glass', 'voronoi', 'tower', 'stress', 'bunny-drop'];
+const SCENES = ['fracture', 'decals', 'damage', 'prefractured', 'glass', 'voronoi', 'tower', 'stress', 'bunny-drop', 'wall-collapse', 'bridge', 'house', 'glass-frame'];
 
 let server;
 let context;
@@ -293,6 +293,21 @@ for (const name of ['stress', 'bunny-drop']) {
     await finish(page, errors, name);
   });
 }
+
+test('wall-collapse: the bonds toggle draws the bonds, and the shot breaks some (issue 15)', async () => {
+  const { page, errors } = await open('?scene=wall-collapse&seed=2&scripted=1&bonds=1');
+  await until(page, (s) => s.bondSegments > 0);
+  const first = await status(page);
+  await until(page, (s) => s.bondsBroken > 0);
+  await until(page, (s, n) => s.bondSegments < n, first.bondSegments);
+  const after = await status(page);
+  assert.ok(after.bondSegments < first.bondSegments, `${first.bondSegments} bonds drawn, then ${after.bondSegments}`);
+  await page.waitForFunction(() => /bonds\s+\d+ hold/.test(document.getElementById('hud').textContent), null, { timeout: 10_000 });
+  await assertNotBlank(page);
+  await page.screenshot({ path: join(shots, 'wall-collapse.png') });
+  assert.deepEqual(errors, []);
+  await page.close();
+});
 
 test('the package fractures in a Web Worker in the built page, as on the main thread', async () => {
   const { page, errors } = await open('?scene=fracture&seed=1');

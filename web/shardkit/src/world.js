@@ -107,6 +107,12 @@ function plainReport(r) {
       fragments: r.fragments,
       activeFragments: r.activeFragments,
       triangles: r.triangles,
+      bonds: r.bonds,
+      bondsBroken: r.bondsBroken,
+      islands: r.islands,
+      splits: r.splits,
+      stressMs: r.stressMs,
+      residual: r.residual,
       fractures,
     };
   } finally {
@@ -400,6 +406,14 @@ export class World {
   }
 
   /** A hash of every object's id, kind, pose and velocities, as 16 hex digits. */
+  /**
+   * The structures' bonds that hold, as line segments (a Float32Array of six numbers per
+   * bond: one end, then the other, world frame), for drawing.
+   */
+  bondSegments() {
+    return this.#inner().bondSegments();
+  }
+
   stateHash() {
     return this.#inner().stateHash().toString(16).padStart(16, '0');
   }

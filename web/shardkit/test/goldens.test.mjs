@@ -35,22 +35,27 @@ for (const c of goldens.cases) {
   });
 }
 
-const physics = JSON.parse(
-  readFileSync(new URL('../../../crates/shardkit-rapier/tests/goldens/physics.json', import.meta.url), 'utf8'),
-);
+for (const file of ['physics.json', 'structure.json']) {
+  const physics = JSON.parse(
+    readFileSync(new URL(`../../../crates/shardkit-rapier/tests/goldens/${file}`, import.meta.url), 'utf8'),
+  );
 
-test(`wasm physics: scene ${physics.scene}, ${physics.steps} steps, seed ${physics.seed}, hashes to the native golden`, async () => {
-  const run = async (seed) => {
-    const world = await World.scene(physics.scene, { seed });
-    let fractures = 0;
-    for (let i = 0; i < physics.steps; i++) fractures += world.step().fractures.length;
-    const hash = world.stateHash();
-    world.dispose();
-    return { hash, fractures };
-  };
-  const golden = await run(physics.seed);
-  assert.ok(golden.fractures >= 1, `the scene must break: ${golden.fractures} fractures`);
-  assert.equal(golden.hash, physics.hash);
-  // The hash sees the seed.
-  assert.notEqual((await run(physics.seed + 1)).hash, physics.hash);
-});
+  test(`wasm physics: scene ${physics.scene}, ${physics.steps} steps, seed ${physics.seed}, hashes to the native golden`, async () => {
+    const run = async (seed) => {
+      const world = await World.scene(physics.scene, { seed });
+      let broke = 0;
+      for (let i = 0; i < physics.steps; i++) {
+        const r = world.step();
+        broke += r.fractures.length + r.splits;
+      }
+      const hash = world.stateHash();
+      world.dispose();
+      return { hash, broke };
+    };
+    const golden = await run(physics.seed);
+    assert.ok(golden.broke >= 1, `the scene must break: ${golden.broke} fractures and splits`);
+    assert.equal(golden.hash, physics.hash);
+    // The hash sees the seed.
+    assert.notEqual((await run(physics.seed + 1)).hash, physics.hash);
+  });
+}

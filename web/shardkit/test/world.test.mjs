@@ -33,7 +33,7 @@ function assertPosesMatch(world) {
 }
 
 test('every named scene runs 120 steps in Node with finite poses', async () => {
-  assert.deepEqual([...SCENE_NAMES], ['bunny-drop', 'wall-shot', 'glass-pane', 'tower', 'stress']);
+  assert.deepEqual([...SCENE_NAMES], ['bunny-drop', 'wall-shot', 'glass-pane', 'tower', 'stress', 'wall-collapse', 'bridge', 'house', 'glass-frame']);
   for (const name of SCENE_NAMES) {
     const world = await World.scene(name, { seed: 1 });
     try {

@@ -1,0 +1,283 @@
+//! The named scenes of structures that stand and collapse by load: `wall-collapse`,
+//! `bridge`, `house` and `glass-frame`. Their fragments are made at load, seeded by the
+//! world's seed.
+
+use crate::scenes::{floor, Action};
+use crate::structure::{StructureMaterial, StructureParts};
+use crate::world::{DestructionWorld, WorldError, WorldOptions};
+use shardkit::{
+    builtin, fracture, Anchor, CapOptions, GlassOptions, GlassPattern, Mesh, MeshBuffers, Method,
+    PatternOptions, Sites, Solid, StressLimits, StressMaterial, VoronoiOptions, INSIDE_MATERIAL,
+};
+
+const IDENTITY: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
+
+/// A box of `size` with its least corner at `min`.
+fn box_mesh(min: [f32; 3], size: [f32; 3]) -> Result<Mesh, WorldError> {
+    builtin::cube(1.0)
+        .map_positions(|p| [0, 1, 2].map(|k| min[k] + (p[k] + 0.5) * size[k]))
+        .map_err(|_| WorldError::InvalidOption("scene mesh"))
+}
+
+fn solid(mesh: Mesh) -> Result<Solid, WorldError> {
+    Solid::new(mesh).map_err(WorldError::Mesh)
+}
+
+/// `mesh` broken into the Voronoi cells of `count` uniform sites, seeded by `seed`.
+fn voronoi_pieces(mesh: Mesh, count: usize, seed: u64) -> Result<Vec<Solid>, WorldError> {
+    let method = Method::Voronoi(VoronoiOptions {
+        sites: Sites::Uniform { count },
+        seed,
+        caps: CapOptions::default(),
+        parallel: false,
+    });
+    let pieces = fracture(&solid(mesh)?, &method)
+        .map_err(|_| WorldError::InvalidOption("scene fracture"))?;
+    Ok(pieces.into_iter().map(|f| f.solid).collect())
+}
+
+/// `mesh` with every face of the cap material, so that parts built apart (a wall and the
+/// slab it stands on) bond where their faces meet, as fragments of one body do.
+fn all_faces_bond(mesh: &Mesh) -> Result<Mesh, WorldError> {
+    let mut b: MeshBuffers = mesh.to_buffers();
+    b.materials = Some(vec![INSIDE_MATERIAL; b.indices.len() / 3]);
+    Mesh::from_buffers(b).map_err(|_| WorldError::InvalidOption("scene mesh"))
+}
+
+/// Limits of brittle masonry (no wear before the fatal limit): 4 MPa in compression,
+/// 0.2 MPa in tension and in shear, twice the largest stress that a standing wall of the
+/// `wall-collapse` scene puts on its bonds.
+fn masonry() -> StressMaterial {
+    let limits = |fatal: f64| StressLimits {
+        elastic: fatal,
+        fatal,
+    };
+    StressMaterial {
+        compression: limits(4e6),
+        tension: limits(2e5),
+        shear: limits(2e5),
+    }
+}
+
+/// The structure scene `name`, or `None` when it is not one.
+pub(crate) fn structure_scene(
+    name: &str,
+    options: WorldOptions,
+    script: &mut Vec<(u64, Action)>,
+) -> Option<Result<DestructionWorld, WorldError>> {
+    let build = match name {
+        "wall-collapse" => wall_collapse,
+        "bridge" => bridge,
+        "house" => house,
+        "glass-frame" => glass_frame,
+        _ => return None,
+    };
+    Some(build(options, script))
+}
+
+/// A 4 × 2.5 × 0.3 m masonry wall of 80 Voronoi pieces standing on the floor (anchored
+/// where it touches it), shot at its lower middle by a 0.15 m steel ball at 40 m/s.
+fn wall_collapse(
+    options: WorldOptions,
+    script: &mut Vec<(u64, Action)>,
+) -> Result<DestructionWorld, WorldError> {
+    let mut w = DestructionWorld::new(options)?;
+    floor(&mut w)?;
+    let wall = box_mesh([-2.0, 0.0, -0.15], [4.0, 2.5, 0.3])?;
+    let parts = StructureParts {
+        fragments: voronoi_pieces(wall, 80, options.seed)?,
+        anchor_to_statics: true,
+        ..Default::default()
+    };
+    let material = StructureMaterial {
+        stress: masonry(),
+        toughness: 1000.0,
+        impact_strength: 20_000.0,
+        impact_radius: 0.9,
+        ..Default::default()
+    };
+    w.add_structure(parts, [0.0; 3], IDENTITY, material)?;
+    script.push((
+        10,
+        Action::Fire {
+            origin: [0.0, 0.6, 4.0],
+            velocity: [0.0, 0.0, -40.0],
+            radius: 0.15,
+            density: 7800.0,
+        },
+    ));
+    Ok(w)
+}
+
+/// An 8 m concrete span (0.4 m deep, 1.5 m wide, 2 m up) of 48 Voronoi pieces, anchored
+/// in its last half metre at each end, hit at its middle from above by a 0.3 m steel
+/// ball.
+fn bridge(
+    options: WorldOptions,
+    script: &mut Vec<(u64, Action)>,
+) -> Result<DestructionWorld, WorldError> {
+    let mut w = DestructionWorld::new(options)?;
+    floor(&mut w)?;
+    let span = box_mesh([-4.0, 1.8, -0.75], [8.0, 0.4, 1.5])?;
+    let anchors = vec![
+        Anchor::Box {
+            min: [-4.1, 1.7, -0.85],
+            max: [-3.5, 2.3, 0.85],
+        },
+        Anchor::Box {
+            min: [3.5, 1.7, -0.85],
+            max: [4.1, 2.3, 0.85],
+        },
+    ];
+    // Piers under the anchored ends, for the eye.
+    w.add_static_box([-3.75, 0.9, 0.0], [0.25, 0.9, 0.75])?;
+    w.add_static_box([3.75, 0.9, 0.0], [0.25, 0.9, 0.75])?;
+    let parts = StructureParts {
+        fragments: voronoi_pieces(span, 48, options.seed)?,
+        anchors,
+        ..Default::default()
+    };
+    let material = StructureMaterial {
+        stress: StressMaterial::CONCRETE,
+        toughness: 1000.0,
+        impact_strength: 20_000.0,
+        impact_radius: 0.8,
+        ..Default::default()
+    };
+    w.add_structure(parts, [0.0; 3], IDENTITY, material)?;
+    script.push((
+        10,
+        Action::Fire {
+            origin: [0.0, 5.0, 0.0],
+            velocity: [0.0, -25.0, 0.0],
+            radius: 0.3,
+            density: 7800.0,
+        },
+    ));
+    Ok(w)
+}
+
+/// A 4 × 3 × 4 m house: a floor slab on the ground (anchored), four walls 0.2 m thick and
+/// a roof slab, each broken into Voronoi pieces and bonded where they meet; a heavy ball
+/// knocks out the corner at (+x, +z).
+fn house(
+    options: WorldOptions,
+    script: &mut Vec<(u64, Action)>,
+) -> Result<DestructionWorld, WorldError> {
+    let mut w = DestructionWorld::new(options)?;
+    floor(&mut w)?;
+    let t = 0.2;
+    let parts: [([f32; 3], [f32; 3], usize); 6] = [
+        ([-2.0, 0.0, -2.0], [4.0, t, 4.0], 12),
+        ([-2.0, t, -2.0], [4.0, 2.6, t], 16),
+        ([-2.0, t, 2.0 - t], [4.0, 2.6, t], 16),
+        ([-2.0, t, -2.0 + t], [t, 2.6, 4.0 - 2.0 * t], 14),
+        ([2.0 - t, t, -2.0 + t], [t, 2.6, 4.0 - 2.0 * t], 14),
+        ([-2.0, 2.6 + t, -2.0], [4.0, t, 4.0], 16),
+    ];
+    let mut fragments = Vec::new();
+    for (i, (min, size, count)) in parts.into_iter().enumerate() {
+        let pieces = voronoi_pieces(box_mesh(min, size)?, count, options.seed ^ i as u64)?;
+        fragments.extend(pieces);
+    }
+    let meshes = fragments
+        .iter()
+        .map(|s| all_faces_bond(s.mesh()))
+        .collect::<Result<Vec<_>, _>>()?;
+    let refs: Vec<&Mesh> = meshes.iter().collect();
+    let bonds = shardkit::fragment_bonds(&refs, &shardkit::BondOptions::default());
+    let parts = StructureParts {
+        fragments,
+        bonds: Some(bonds),
+        anchor_to_statics: true,
+        ..Default::default()
+    };
+    let material = StructureMaterial {
+        stress: masonry(),
+        toughness: 1000.0,
+        impact_strength: 20_000.0,
+        impact_radius: 0.9,
+        ..Default::default()
+    };
+    w.add_structure(parts, [0.0; 3], IDENTITY, material)?;
+    script.push((
+        10,
+        Action::Fire {
+            origin: [5.0, 1.0, 5.0],
+            velocity: [-20.0, 0.0, -20.0],
+            radius: 0.35,
+            density: 7800.0,
+        },
+    ));
+    Ok(w)
+}
+
+/// The `glass-pane` pane (1.5 × 1 m, 1 cm thick) broken ahead of time by a radial glass
+/// pattern of 60 shards around where the ball will hit, held in a frame of four static
+/// bars that anchor the rim's shards; the ball at 30 m/s breaks the bonds near it.
+fn glass_frame(
+    options: WorldOptions,
+    script: &mut Vec<(u64, Action)>,
+) -> Result<DestructionWorld, WorldError> {
+    let mut w = DestructionWorld::new(options)?;
+    floor(&mut w)?;
+    let (half_w, half_h, y) = (0.75f32, 0.5f32, 1.2f32);
+    let bar = 0.05;
+    w.add_static_box(
+        [0.0, y + half_h + bar, 0.0],
+        [half_w + 2.0 * bar, bar, 0.03],
+    )?;
+    w.add_static_box(
+        [0.0, y - half_h - bar, 0.0],
+        [half_w + 2.0 * bar, bar, 0.03],
+    )?;
+    w.add_static_box([half_w + bar, y, 0.0], [bar, half_h, 0.03])?;
+    w.add_static_box([-half_w - bar, y, 0.0], [bar, half_h, 0.03])?;
+    let pane = box_mesh(
+        [-half_w, y - half_h, -0.005],
+        [2.0 * half_w, 2.0 * half_h, 0.01],
+    )?;
+    let pattern = GlassPattern::radial(&PatternOptions::with_sites(60))
+        .map_err(|_| WorldError::InvalidOption("glass pattern"))?;
+    let glass = GlassOptions {
+        impact: [0.2, 1.3, 0.0],
+        radius: 0.6,
+        rotation: (options.seed % 6283) as f64 * 1e-3,
+        ..Default::default()
+    };
+    let shards = fracture(&solid(pane)?, &Method::Glass(pattern, glass))
+        .map_err(|_| WorldError::InvalidOption("scene fracture"))?;
+    let parts = StructureParts {
+        fragments: shards.into_iter().map(|f| f.solid).collect(),
+        anchor_to_statics: true,
+        ..Default::default()
+    };
+    let glass_limits = |fatal: f64| StressLimits {
+        elastic: fatal,
+        fatal,
+    };
+    let material = StructureMaterial {
+        density: 2500.0,
+        stress: StressMaterial {
+            compression: glass_limits(1e8),
+            tension: glass_limits(3e5),
+            shear: glass_limits(3e5),
+        },
+        impact_strength: 200.0,
+        toughness: 2000.0,
+        impact_radius: 0.25,
+        restitution: 0.2,
+        ..Default::default()
+    };
+    w.add_structure(parts, [0.0; 3], IDENTITY, material)?;
+    script.push((
+        10,
+        Action::Fire {
+            origin: [0.2, 1.3, 3.0],
+            velocity: [0.0, 0.0, -30.0],
+            radius: 0.05,
+            density: 7800.0,
+        },
+    ));
+    Ok(w)
+}
