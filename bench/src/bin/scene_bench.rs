@@ -35,6 +35,15 @@ fn median(v: &mut [f64]) -> f64 {
     v[v.len() / 2]
 }
 
+/// `x` ms, or a dash where there was nothing to measure (NaN).
+fn ms_or_dash(x: f64) -> String {
+    if x.is_nan() {
+        "—".to_string()
+    } else {
+        format!("{x:.1} ms")
+    }
+}
+
 fn max(v: &[f64]) -> f64 {
     v.iter().copied().fold(f64::NAN, f64::max)
 }
@@ -337,10 +346,11 @@ fn named_scenes(steps: u64) -> Result<(), String> {
         };
         let (worst_on, breaking_on, waits) = frames_of(&jobs);
         println!(
-            "| {name} | {:.2} ms | {:.2} ms | {:.1} ms | {worst_on:.1} ms | {breaking_on:.1} ms | {waits:.1} ms | {fractures} | {most} | {:016x} |",
+            "| {name} | {:.2} ms | {:.2} ms | {} | {worst_on:.1} ms | {} | {waits:.1} ms | {fractures} | {most} | {:016x} |",
             median(&mut phys),
             worst,
-            max(&frames),
+            ms_or_dash(max(&frames)),
+            ms_or_dash(breaking_on),
             run.hash
         );
     }

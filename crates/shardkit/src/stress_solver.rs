@@ -451,7 +451,23 @@ impl StressSolver {
         if !bonds.is_empty() {
             self.blocks_stale = true;
         }
-        self.graph.break_bonds(&bonds)
+        let splits = self.graph.break_bonds(&bonds);
+        // The last solution is no start for the parts of a split island (each part's
+        // load now has nowhere else to go): they start from zero.
+        if !splits.is_empty() {
+            let islands = self.graph.islands();
+            let split = |island: u32| {
+                splits
+                    .iter()
+                    .any(|s| s.island == island || s.new_islands.contains(&island))
+            };
+            for (y, &island) in self.y.iter_mut().zip(islands) {
+                if split(island) {
+                    *y = [0.0; 6];
+                }
+            }
+        }
+        splits
     }
 
     /// Takes `share` of its full health from each bond of `damage` (an impact near it,
