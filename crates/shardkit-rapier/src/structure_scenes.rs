@@ -23,6 +23,32 @@ fn solid(mesh: Mesh) -> Result<Solid, WorldError> {
     Solid::new(mesh).map_err(WorldError::Mesh)
 }
 
+/// A world of `options` with the scenes' floor.
+fn floored(options: WorldOptions) -> Result<DestructionWorld, WorldError> {
+    let mut w = DestructionWorld::new(options)?;
+    floor(&mut w)?;
+    Ok(w)
+}
+
+/// Fires a steel ball of `radius` from `origin` at `velocity` at step `step`.
+fn fire_steel(
+    script: &mut Vec<(u64, Action)>,
+    step: u64,
+    origin: [f32; 3],
+    velocity: [f32; 3],
+    radius: f32,
+) {
+    script.push((
+        step,
+        Action::Fire {
+            origin,
+            velocity,
+            radius,
+            density: 7800.0,
+        },
+    ));
+}
+
 /// `mesh` broken into the Voronoi cells of `count` uniform sites, seeded by `seed`.
 fn voronoi_pieces(mesh: Mesh, count: usize, seed: u64) -> Result<Vec<Solid>, WorldError> {
     let method = Method::Voronoi(VoronoiOptions {
@@ -59,6 +85,18 @@ fn masonry() -> StressMaterial {
     }
 }
 
+/// The scenes' masonry: [`masonry`]'s limits; impacts from 20 kN wear the bonds within
+/// 0.9 m, which break under 1,000 N·s per m² of bond area.
+fn masonry_structure() -> StructureMaterial {
+    StructureMaterial {
+        stress: masonry(),
+        toughness: 1000.0,
+        impact_strength: 20_000.0,
+        impact_radius: 0.9,
+        ..Default::default()
+    }
+}
+
 /// The structure scene `name`, or `None` when it is not one.
 pub(crate) fn structure_scene(
     name: &str,
@@ -81,31 +119,15 @@ fn wall_collapse(
     options: WorldOptions,
     script: &mut Vec<(u64, Action)>,
 ) -> Result<DestructionWorld, WorldError> {
-    let mut w = DestructionWorld::new(options)?;
-    floor(&mut w)?;
+    let mut w = floored(options)?;
     let wall = box_mesh([-2.0, 0.0, -0.15], [4.0, 2.5, 0.3])?;
     let parts = StructureParts {
         fragments: voronoi_pieces(wall, 80, options.seed)?,
         anchor_to_statics: true,
         ..Default::default()
     };
-    let material = StructureMaterial {
-        stress: masonry(),
-        toughness: 1000.0,
-        impact_strength: 20_000.0,
-        impact_radius: 0.9,
-        ..Default::default()
-    };
-    w.add_structure(parts, [0.0; 3], IDENTITY, material)?;
-    script.push((
-        10,
-        Action::Fire {
-            origin: [0.0, 0.6, 4.0],
-            velocity: [0.0, 0.0, -40.0],
-            radius: 0.15,
-            density: 7800.0,
-        },
-    ));
+    w.add_structure(parts, [0.0; 3], IDENTITY, masonry_structure())?;
+    fire_steel(script, 10, [0.0, 0.6, 4.0], [0.0, 0.0, -40.0], 0.15);
     Ok(w)
 }
 
@@ -116,8 +138,7 @@ fn bridge(
     options: WorldOptions,
     script: &mut Vec<(u64, Action)>,
 ) -> Result<DestructionWorld, WorldError> {
-    let mut w = DestructionWorld::new(options)?;
-    floor(&mut w)?;
+    let mut w = floored(options)?;
     let span = box_mesh([-4.0, 1.8, -0.75], [8.0, 0.4, 1.5])?;
     let anchors = vec![
         Anchor::Box {
@@ -139,21 +160,11 @@ fn bridge(
     };
     let material = StructureMaterial {
         stress: StressMaterial::CONCRETE,
-        toughness: 1000.0,
-        impact_strength: 20_000.0,
         impact_radius: 0.8,
-        ..Default::default()
+        ..masonry_structure()
     };
     w.add_structure(parts, [0.0; 3], IDENTITY, material)?;
-    script.push((
-        10,
-        Action::Fire {
-            origin: [0.0, 5.0, 0.0],
-            velocity: [0.0, -25.0, 0.0],
-            radius: 0.3,
-            density: 7800.0,
-        },
-    ));
+    fire_steel(script, 10, [0.0, 5.0, 0.0], [0.0, -25.0, 0.0], 0.3);
     Ok(w)
 }
 
@@ -164,8 +175,7 @@ fn house(
     options: WorldOptions,
     script: &mut Vec<(u64, Action)>,
 ) -> Result<DestructionWorld, WorldError> {
-    let mut w = DestructionWorld::new(options)?;
-    floor(&mut w)?;
+    let mut w = floored(options)?;
     let t = 0.2;
     let parts: [([f32; 3], [f32; 3], usize); 6] = [
         ([-2.0, 0.0, -2.0], [4.0, t, 4.0], 12),
@@ -192,23 +202,8 @@ fn house(
         anchor_to_statics: true,
         ..Default::default()
     };
-    let material = StructureMaterial {
-        stress: masonry(),
-        toughness: 1000.0,
-        impact_strength: 20_000.0,
-        impact_radius: 0.9,
-        ..Default::default()
-    };
-    w.add_structure(parts, [0.0; 3], IDENTITY, material)?;
-    script.push((
-        10,
-        Action::Fire {
-            origin: [5.0, 1.0, 5.0],
-            velocity: [-20.0, 0.0, -20.0],
-            radius: 0.35,
-            density: 7800.0,
-        },
-    ));
+    w.add_structure(parts, [0.0; 3], IDENTITY, masonry_structure())?;
+    fire_steel(script, 10, [5.0, 1.0, 5.0], [-20.0, 0.0, -20.0], 0.35);
     Ok(w)
 }
 
@@ -219,8 +214,7 @@ fn glass_frame(
     options: WorldOptions,
     script: &mut Vec<(u64, Action)>,
 ) -> Result<DestructionWorld, WorldError> {
-    let mut w = DestructionWorld::new(options)?;
-    floor(&mut w)?;
+    let mut w = floored(options)?;
     let (half_w, half_h, y) = (0.75f32, 0.5f32, 1.2f32);
     let bar = 0.05;
     w.add_static_box(
@@ -270,14 +264,6 @@ fn glass_frame(
         ..Default::default()
     };
     w.add_structure(parts, [0.0; 3], IDENTITY, material)?;
-    script.push((
-        10,
-        Action::Fire {
-            origin: [0.2, 1.3, 3.0],
-            velocity: [0.0, 0.0, -30.0],
-            radius: 0.05,
-            density: 7800.0,
-        },
-    ));
+    fire_steel(script, 10, [0.2, 1.3, 3.0], [0.0, 0.0, -30.0], 0.05);
     Ok(w)
 }

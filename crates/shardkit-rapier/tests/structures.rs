@@ -124,21 +124,20 @@ fn cutting_the_one_bond_lets_the_unsupported_half_fall_and_the_anchored_one_stay
     assert_eq!(w.object(free_body).unwrap().kind, ObjectKind::Fragment);
 }
 
-#[test]
-fn an_unanchored_structure_is_one_dynamic_body_and_falls_whole() {
-    let mut w = world();
+/// The two halves, unanchored, at `at`.
+fn unanchored(w: &mut DestructionWorld, at: [f32; 3]) -> StructureId {
     let parts = StructureParts {
         fragments: two_halves(),
         ..Default::default()
     };
-    let id = w
-        .add_structure(
-            parts,
-            [0.0, 3.0, 0.0],
-            IDENTITY,
-            StructureMaterial::default(),
-        )
-        .unwrap();
+    w.add_structure(parts, at, IDENTITY, StructureMaterial::default())
+        .unwrap()
+}
+
+#[test]
+fn an_unanchored_structure_is_one_dynamic_body_and_falls_whole() {
+    let mut w = world();
+    let id = unanchored(&mut w, [0.0, 3.0, 0.0]);
     let before = node_positions(&w, id);
     for _ in 0..30 {
         w.step();
@@ -156,18 +155,7 @@ fn a_split_of_a_moving_island_conserves_mass_and_momentum() {
         ..Default::default()
     })
     .unwrap();
-    let parts = StructureParts {
-        fragments: two_halves(),
-        ..Default::default()
-    };
-    let id = w
-        .add_structure(
-            parts,
-            [0.0, 3.0, 0.0],
-            IDENTITY,
-            StructureMaterial::default(),
-        )
-        .unwrap();
+    let id = unanchored(&mut w, [0.0, 3.0, 0.0]);
     let st = w.structure(id).unwrap();
     let body = *st.islands.values().next().unwrap();
     w.set_velocity(body, [1.0, 2.0, -0.5], [0.3, -1.0, 2.0])
@@ -230,17 +218,7 @@ fn standing_structures_stay_put_for_20_seconds() {
             StructureMaterial::default(),
         )
         .unwrap();
-    let resting = w
-        .add_structure(
-            StructureParts {
-                fragments: two_halves(),
-                ..Default::default()
-            },
-            [0.0, 0.0, 3.0],
-            IDENTITY,
-            StructureMaterial::default(),
-        )
-        .unwrap();
+    let resting = unanchored(&mut w, [0.0, 0.0, 3.0]);
     let anchored = w.structure(wall_id).unwrap();
     assert_eq!(anchored.islands.len(), 1, "the wall is one island");
     let body = *anchored.islands.values().next().unwrap();
