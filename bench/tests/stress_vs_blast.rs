@@ -22,6 +22,7 @@ fn converged_impulses_match_blasts() {
             // Blast's formulation: every bond carries alike.
             area_weighted: false,
             max_breaks: 0,
+            wear_residual: f64::INFINITY,
         },
     )
     .unwrap();

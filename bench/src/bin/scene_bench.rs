@@ -586,6 +586,7 @@ fn stress(steps: u64) -> Result<(), String> {
         // Blast's formulation, so that both solve the same problem.
         area_weighted: false,
         max_breaks: 0,
+        wear_residual: f64::INFINITY,
     };
     let make = |max_iterations| {
         StressSolver::new(

@@ -45,7 +45,7 @@ pub(crate) fn factor(k: &mut [f64], dim: usize, regularisation: f64, min_pivot: 
 pub(crate) fn solve(l: &[f64], dim: usize, b: &mut [f64]) {
     for i in 0..dim {
         let row = &l[i * dim..i * dim + i];
-        let s: f64 = row.iter().zip(&b[..i]).map(|(a, x)| a * x).sum();
+        let s = dot(row, &b[..i]);
         b[i] = (b[i] - s) / l[i * dim + i];
     }
     for i in (0..dim).rev() {
@@ -55,6 +55,24 @@ pub(crate) fn solve(l: &[f64], dim: usize, b: &mut [f64]) {
             *x -= a * bi;
         }
     }
+}
+
+/// `Σ aᵢ·xᵢ` in four running sums, so that the sum is not one chain of additions.
+fn dot(a: &[f64], x: &[f64]) -> f64 {
+    let mut sums = [0.0f64; 4];
+    let (a4, x4) = (a.chunks_exact(4), x.chunks_exact(4));
+    let tail: f64 = a4
+        .remainder()
+        .iter()
+        .zip(x4.remainder())
+        .map(|(a, x)| a * x)
+        .sum();
+    for (a, x) in a4.zip(x4) {
+        for k in 0..4 {
+            sums[k] += a[k] * x[k];
+        }
+    }
+    (sums[0] + sums[1]) + (sums[2] + sums[3]) + tail
 }
 
 #[cfg(test)]

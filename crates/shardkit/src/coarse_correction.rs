@@ -20,8 +20,18 @@
 use crate::cholesky;
 use crate::plane::cross;
 
-/// Aggregates of about this many nodes.
-const NODES_PER_AGGREGATE: f64 = 64.0;
+/// Aggregates of about `2·√n` nodes for `n` nodes, within these bounds: a 1,000-node
+/// structure gets about 16 aggregates of 64, an 80-node wall about 5 of 18 (a smaller
+/// coarse system, solved exactly, costs little beside the bonds' pass).
+const NODES_PER_AGGREGATE: (f64, f64) = (8.0, 64.0);
+/// Fewer bonded nodes than this take no coarse space: block-Jacobi alone converges fast.
+const MIN_NODES: usize = 16;
+
+/// Nodes per aggregate for `count` bonded nodes.
+fn nodes_per_aggregate(count: usize) -> f64 {
+    let (lo, hi) = NODES_PER_AGGREGATE;
+    (2.0 * (count as f64).sqrt()).clamp(lo, hi)
+}
 /// Added to the coarse diagonal, as a share of its largest entry, so that a free island
 /// (whose rigid motions the bonds do not resist) still factors.
 const REGULARISATION: f64 = 1e-9;
@@ -59,7 +69,7 @@ impl CoarseSpace {
         bonds: &[CoarseBond],
     ) -> Option<CoarseSpace> {
         let count = bonded.iter().filter(|&&b| b).count();
-        if (count as f64) < 2.0 * NODES_PER_AGGREGATE {
+        if count < MIN_NODES {
             return None;
         }
         let (aggregate, centres) = aggregates(centroids, bonded, count);
@@ -123,7 +133,7 @@ impl CoarseSpace {
 }
 
 /// Groups the bonded nodes into cells of a grid over their bounds, about
-/// `NODES_PER_AGGREGATE` a cell; returns each node's aggregate and the aggregates' centres
+/// [`nodes_per_aggregate`] a cell; returns each node's aggregate and the aggregates' centres
 /// (the mean of their nodes).
 fn aggregates(centroids: &[[f64; 3]], bonded: &[bool], count: usize) -> (Vec<u32>, Vec<[f64; 3]>) {
     let mut lo = [f64::INFINITY; 3];
@@ -142,7 +152,7 @@ fn aggregates(centroids: &[[f64; 3]], bonded: &[bool], count: usize) -> (Vec<u32
         .max(f64::MIN_POSITIVE);
     // Thin axes count as a tenth of the longest, so a wall gets square cells.
     let volume: f64 = extent.iter().map(|e| e.max(0.1 * longest)).product();
-    let side = (volume * NODES_PER_AGGREGATE / count as f64).cbrt();
+    let side = (volume * nodes_per_aggregate(count) / count as f64).cbrt();
     let cells: [usize; 3] =
         std::array::from_fn(|k| ((extent[k] / side).floor() as usize + 1).min(1 << 10));
     let mut cell_id = vec![u32::MAX; cells[0] * cells[1] * cells[2]];

@@ -84,13 +84,18 @@ pub struct StressMaterial {
     pub compression: StressLimits,
     /// Pulling along the bond's normal.
     pub tension: StressLimits,
-    /// Sliding across it.
+    /// Sliding across it, with no compression across the bond.
     pub shear: StressLimits,
+    /// Coulomb friction of the joint: compression `σ` across a bond raises both of its
+    /// shear limits by `friction · σ` (Mohr–Coulomb), so that a joint pressed shut (a
+    /// wall's bed joint under the wall's weight) resists sliding more than one that hangs
+    /// free. 0 (Blast's model): the shear limits are fixed.
+    pub friction: f64,
 }
 
 impl StressMaterial {
     /// Limits of plain concrete, roughly: 30 MPa in compression, 3 MPa in tension, 4 MPa
-    /// in shear, elastic at half of each.
+    /// in shear, elastic at half of each, no friction.
     pub const CONCRETE: StressMaterial = StressMaterial {
         compression: StressLimits {
             elastic: 15e6,
@@ -104,6 +109,7 @@ impl StressMaterial {
             elastic: 2e6,
             fatal: 4e6,
         },
+        friction: 0.0,
     };
 }
 
@@ -125,16 +131,23 @@ pub struct StressSettings {
     /// the load has moved off the broken ones: a lintel lets go of the wall before the
     /// wall's sides are judged again, as a crack runs.
     pub max_breaks: u32,
+    /// Bonds wear and break only on a solve whose residual (the force imbalance left, as
+    /// a share of the loads) is at most this: the stresses of a solve cut short by the
+    /// iteration budget, as after a split, are wrong by about as much, and would break
+    /// bonds that hold. Such a step wears nothing; the next step's solve goes on from it.
+    pub wear_residual: f64,
 }
 
 impl Default for StressSettings {
-    /// 25 iterations, a tolerance of 1e-6, area-weighted, no limit on breaks.
+    /// 25 iterations, a tolerance of 1e-6, area-weighted, no limit on breaks, wear on
+    /// solves within 1e-2 of balance.
     fn default() -> Self {
         StressSettings {
             max_iterations: 25,
             tolerance: 1e-6,
             area_weighted: true,
             max_breaks: 0,
+            wear_residual: 1e-2,
         }
     }
 }
@@ -225,10 +238,13 @@ impl fmt::Display for StressError {
             ),
             StressError::BadMaterial => write!(
                 f,
-                "a stress limit is negative or NaN, or a fatal limit is below its elastic limit"
+                "a stress limit or the friction is negative or NaN, or a fatal limit is below its elastic limit"
             ),
             StressError::BadSettings => {
-                write!(f, "the solver needs at least one iteration and a tolerance of 0 or more")
+                write!(
+                    f,
+                    "the solver needs at least one iteration, and a tolerance and a wear residual of 0 or more"
+                )
             }
             StressError::BadLoads => {
                 write!(f, "loads must be one finite force and torque per node")
@@ -269,6 +285,9 @@ pub struct StressSolver {
     anchors: Vec<AnchorLink>,
     /// The coarse half of the preconditioner, for structures large enough.
     coarse: Option<CoarseSpace>,
+    /// The nodes of each island with bonds that no bond anchors (their loads' rigid share
+    /// is taken out before the solve).
+    free_islands: Vec<Vec<u32>>,
     blocks_stale: bool,
     /// The last solution, in node space (the warm start).
     y: Vec<Vec6>,
@@ -280,6 +299,7 @@ pub struct StressSolver {
 /// A holding bond between two fragments, as the solve reads it.
 #[derive(Clone, Copy, Debug)]
 struct Link {
+    bond: u32,
     nodes: [u32; 2],
     levers: [[f64; 3]; 2],
     weight: f64,
@@ -288,6 +308,7 @@ struct Link {
 /// A holding bond to the world, as the solve reads it.
 #[derive(Clone, Copy, Debug)]
 struct AnchorLink {
+    bond: u32,
     node: u32,
     lever: [f64; 3],
     weight: f64,
@@ -334,6 +355,7 @@ impl StressSolver {
             links: Vec::new(),
             anchors: Vec::new(),
             coarse: None,
+            free_islands: Vec::new(),
             blocks_stale: true,
             y: vec![[0.0; 6]; n],
             impulses: vec![BondImpulse::default(); b],
@@ -415,7 +437,6 @@ impl StressSolver {
         self.right_hand_side(loads);
         let report = self.conjugate_gradients();
         self.bond_impulses();
-        self.bond_stresses();
         Ok(report)
     }
 
@@ -426,7 +447,11 @@ impl StressSolver {
     /// [`StressError::BadLoads`] when there is not one finite load per node.
     pub fn step(&mut self, loads: &[NodeLoad]) -> Result<StressStep, StressError> {
         let solve = self.solve(loads)?;
-        let (damaged, broken) = self.wear();
+        let (damaged, broken) = if solve.residual <= self.settings.wear_residual {
+            self.wear()
+        } else {
+            (Vec::new(), Vec::new())
+        };
         let splits = self.break_bonds(&broken);
         Ok(StressStep {
             solve,
@@ -510,6 +535,7 @@ impl StressSolver {
             add_coupling_block(&mut sums[a as usize], r0, weight);
             if c == WORLD {
                 self.anchors.push(AnchorLink {
+                    bond: b as u32,
                     node: a,
                     lever: r0,
                     weight,
@@ -517,6 +543,7 @@ impl StressSolver {
             } else {
                 add_coupling_block(&mut sums[c as usize], r1, weight);
                 self.links.push(Link {
+                    bond: b as u32,
                     nodes: [a, c],
                     levers: [r0, r1],
                     weight,
@@ -529,6 +556,7 @@ impl StressSolver {
             self.blocks[i] = inverse.unwrap_or([0.0; 36]);
         }
         self.coarse = self.coarse_space();
+        self.free_islands = free_islands(&self.graph);
         self.blocks_stale = false;
     }
 
@@ -579,10 +607,15 @@ impl StressSolver {
     /// `-F` per node, torques over the length scale, with each free island's rigid
     /// acceleration taken out.
     fn right_hand_side(&mut self, loads: &[NodeLoad]) {
-        let mut adjusted: Vec<NodeLoad> = loads.to_vec();
-        for island in free_islands(&self.graph) {
-            take_out_rigid_motion(&island, &self.nodes, &mut adjusted);
-        }
+        let adjusted: std::borrow::Cow<[NodeLoad]> = if self.free_islands.is_empty() {
+            std::borrow::Cow::Borrowed(loads)
+        } else {
+            let mut adjusted = loads.to_vec();
+            for island in &self.free_islands {
+                take_out_rigid_motion(island, &self.nodes, &mut adjusted);
+            }
+            std::borrow::Cow::Owned(adjusted)
+        };
         let inv = 1.0 / self.length;
         let as_given = |l: &NodeLoad| {
             let t = scale(l.torque, inv);
@@ -635,7 +668,8 @@ impl StressSolver {
         let goal = self.settings.tolerance.max(1e-14) * scale_norm;
         let mut iterations = 0;
         while iterations < self.settings.max_iterations && rr.sqrt() > goal && rz > 0.0 {
-            let pq = self.apply(&s.p, &mut s.q);
+            self.apply(&s.p, &mut s.q);
+            let pq = dot6(&s.p, &s.q);
             if pq.is_nan() || pq <= 0.0 {
                 break;
             }
@@ -664,27 +698,23 @@ impl StressSolver {
     }
 
     /// `out = (A·Aᵀ)·x`: per bond that holds, the relative motion `Aᵀ·x` across it, then
-    /// its coupling back onto both nodes. Returns `xᵀ·(A·Aᵀ)·x = |Aᵀ·x|²`.
-    fn apply(&self, x: &[Vec6], out: &mut [Vec6]) -> f64 {
-        out.iter_mut().for_each(|o| *o = [0.0; 6]);
-        let mut energy = 0.0;
+    /// its coupling back onto both nodes.
+    fn apply(&self, x: &[Vec6], out: &mut [Vec6]) {
+        out.fill([0.0; 6]);
         for link in &self.links {
             let [a, c] = link.nodes;
             let [r0, r1] = link.levers;
             let (xa, xc) = (x[a as usize], x[c as usize]);
             let (f, t) = relative_motion(&xa, r0, Some((&xc, r1)));
-            let w = link.weight;
-            energy += w * (dot(f, f) + dot(t, t));
-            couple(&mut out[a as usize], r0, f, t, w);
-            couple(&mut out[c as usize], r1, f, t, -w);
+            let (f, t) = (scale(f, link.weight), scale(t, link.weight));
+            couple(&mut out[a as usize], r0, f, t, 1.0);
+            couple(&mut out[c as usize], r1, f, t, -1.0);
         }
         for anchor in &self.anchors {
             let (f, t) = relative_motion(&x[anchor.node as usize], anchor.lever, None);
-            let w = anchor.weight;
-            energy += w * (dot(f, f) + dot(t, t));
-            couple(&mut out[anchor.node as usize], anchor.lever, f, t, w);
+            let (f, t) = (scale(f, anchor.weight), scale(t, anchor.weight));
+            couple(&mut out[anchor.node as usize], anchor.lever, f, t, 1.0);
         }
-        energy
     }
 
     /// `z = M⁻¹·r`, each node's inverse block plus the coarse correction; returns `r·z`
@@ -714,27 +744,35 @@ impl StressSolver {
         (rz, rr)
     }
 
-    /// `J = Aᵀ·y`, back in force and torque units.
+    /// `J = Aᵀ·y`, back in force and torque units, and the stresses it puts on each bond.
     fn bond_impulses(&mut self) {
-        for (b, bond) in self.graph.bonds().iter().enumerate() {
-            self.impulses[b] = if self.health[b] > 0.0 {
-                let [a, c] = bond.fragments;
-                let [r0, r1] = self.levers[b];
-                let other = (c != WORLD).then(|| (&self.y[c as usize], r1));
-                let (f, t) = relative_motion(&self.y[a as usize], r0, other);
-                let w = self.weight(b);
-                BondImpulse {
-                    force: scale(f, w),
-                    torque: scale(t, w * self.length),
-                }
-            } else {
-                BondImpulse::default()
+        self.impulses.fill(BondImpulse::default());
+        self.stresses.fill(BondStress::default());
+        let bonds = self.graph.bonds();
+        let length = self.length;
+        let mut put = |b: u32, f: [f64; 3], t: [f64; 3], w: f64| {
+            let b = b as usize;
+            let impulse = BondImpulse {
+                force: scale(f, w),
+                torque: scale(t, w * length),
             };
+            let area = bonds[b].area * self.health[b];
+            if area > 0.0 {
+                self.stresses[b] = bond_stress(&impulse, bonds[b].normal, area, self.spans[b]);
+            }
+            self.impulses[b] = impulse;
+        };
+        for link in &self.links {
+            let [a, c] = link.nodes;
+            let [r0, r1] = link.levers;
+            let other = Some((&self.y[c as usize], r1));
+            let (f, t) = relative_motion(&self.y[a as usize], r0, other);
+            put(link.bond, f, t, link.weight);
         }
-    }
-
-    fn bond_stresses(&mut self) {
-        self.stresses = self.stresses_of(&self.impulses);
+        for anchor in &self.anchors {
+            let (f, t) = relative_motion(&self.y[anchor.node as usize], anchor.lever, None);
+            put(anchor.bond, f, t, anchor.weight);
+        }
     }
 
     /// Takes each bond's health down by its excess over the elastic limits; returns the
@@ -847,10 +885,17 @@ fn check_inputs(
     if !limits
         .iter()
         .all(|l| l.elastic >= 0.0 && l.fatal >= l.elastic)
+        || material.friction.is_nan()
+        || material.friction < 0.0
     {
         return Err(StressError::BadMaterial);
     }
-    if settings.max_iterations == 0 || settings.tolerance.is_nan() || settings.tolerance < 0.0 {
+    if settings.max_iterations == 0
+        || settings.tolerance.is_nan()
+        || settings.tolerance < 0.0
+        || settings.wear_residual.is_nan()
+        || settings.wear_residual < 0.0
+    {
         return Err(StressError::BadSettings);
     }
     Ok(())
@@ -1044,13 +1089,14 @@ fn bond_stress(impulse: &BondImpulse, normal: [f64; 3], area: f64, span: f64) ->
     let across = norm(sub(impulse.force, scale(normal, along)));
     let twist = dot(impulse.torque, normal);
     let bend = norm(sub(impulse.torque, scale(normal, twist)));
-    let lever = 2.0 / (span * area);
-    let mut normal_stress = along / area;
+    let per_area = 1.0 / area;
+    let lever = 2.0 * per_area / span;
+    let mut normal_stress = along * per_area;
     normal_stress += (bend * lever).copysign(normal_stress);
     BondStress {
         compression: (-normal_stress).max(0.0),
         tension: normal_stress.max(0.0),
-        shear: across / area + twist.abs() * lever,
+        shear: across * per_area + twist.abs() * lever,
     }
 }
 
@@ -1066,13 +1112,29 @@ fn overstress(stress: &BondStress, material: &StressMaterial) -> f64 {
             1.0
         }
     };
+    let grip = material.friction * stress.compression;
+    let shear = StressLimits {
+        elastic: material.shear.elastic + grip,
+        fatal: material.shear.fatal + grip,
+    };
     share(stress.compression, &material.compression)
         + share(stress.tension, &material.tension)
-        + share(stress.shear, &material.shear)
+        + share(stress.shear, &shear)
 }
 
 fn sub6(a: &Vec6, b: &Vec6) -> Vec6 {
     std::array::from_fn(|k| a[k] - b[k])
+}
+
+/// `Σ aᵢ·bᵢ` over all components, one running sum per component.
+fn dot6(a: &[Vec6], b: &[Vec6]) -> f64 {
+    let mut sums = [0.0f64; 6];
+    for (x, y) in a.iter().zip(b) {
+        for k in 0..6 {
+            sums[k] += x[k] * y[k];
+        }
+    }
+    (sums[0] + sums[1]) + (sums[2] + sums[3]) + (sums[4] + sums[5])
 }
 
 fn norm6(a: &[Vec6]) -> f64 {

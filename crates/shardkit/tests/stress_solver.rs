@@ -103,6 +103,7 @@ fn unbreakable() -> StressMaterial {
         compression: never,
         tension: never,
         shear: never,
+        friction: 0.0,
     }
 }
 
@@ -416,6 +417,7 @@ fn overloaded_cantilever_breaks_at_its_anchor_and_falls_free() {
             elastic: never,
             fatal: never,
         },
+        friction: 0.0,
     };
     let mut solver = StressSolver::new(graph, nodes, material, settings(200)).unwrap();
     let step = solver.step(&loads).unwrap();
@@ -454,6 +456,7 @@ fn bonds_between_elastic_and_fatal_wear_down_over_steps() {
         compression: worn,
         tension: worn,
         shear: never,
+        friction: 0.0,
     };
     let mut solver = StressSolver::new(graph, nodes, material, settings(200)).unwrap();
     let first = solver.step(&loads).unwrap();
@@ -548,6 +551,21 @@ fn bad_inputs_get_typed_errors() {
         StressSolver::new(graph.clone(), nodes.clone(), m, zero).unwrap_err(),
         StressError::BadSettings
     );
+    for bad in [f64::NAN, -1e-3] {
+        let settings = StressSettings {
+            wear_residual: bad,
+            ..s
+        };
+        assert_eq!(
+            StressSolver::new(graph.clone(), nodes.clone(), m, settings).unwrap_err(),
+            StressError::BadSettings
+        );
+        let material = StressMaterial { friction: bad, ..m };
+        assert_eq!(
+            StressSolver::new(graph.clone(), nodes.clone(), material, s).unwrap_err(),
+            StressError::BadMaterial
+        );
+    }
     let mut solver = StressSolver::new(graph, nodes, m, s).unwrap();
     assert_eq!(
         solver.solve(&[NodeLoad::default(); 2]).unwrap_err(),
@@ -780,6 +798,7 @@ fn a_break_limit_breaks_the_most_overstressed_bond_first() {
         compression: weak,
         tension: weak,
         shear: weak,
+        friction: 0.0,
     };
     let limited = StressSettings {
         max_breaks: 1,
@@ -810,4 +829,113 @@ fn damage_wears_bonds_and_breaks_those_worn_through() {
     assert_eq!(broken, vec![1]);
     assert_eq!(splits.len(), 1, "the beam splits where it broke");
     assert!(!solver.graph().is_alive(1));
+}
+
+/// Regression (issue 15): structures under 128 nodes had no coarse space, and an
+/// 80-piece wall was still 5% out of balance after the 25 iterations of its first solve,
+/// so that its stresses broke bonds that hold. Now the aggregates shrink with the
+/// structure.
+#[test]
+fn small_wall_converges_in_one_budget_through_the_coarse_space() {
+    let (graph, nodes) = wall(10, 8);
+    let mut loads = gravity(&nodes);
+    loads[79].force[0] += 5e5;
+    let mut solver = StressSolver::new(graph, nodes, unbreakable(), settings(25)).unwrap();
+    let report = solver.solve(&loads).unwrap();
+    assert!(report.residual < 1e-4, "{report:?}");
+    assert!(imbalance(&solver, &loads) < 1e-4);
+}
+
+/// A solve cut short by its iteration budget wears no bond; the next step goes on from
+/// its warm start and wears once it is within `wear_residual` of balance.
+#[test]
+fn an_unconverged_solve_wears_nothing() {
+    let (graph, nodes) = wall(10, 8);
+    let loads = gravity(&nodes);
+    let weak = StressLimits {
+        elastic: 1.0,
+        fatal: 1.0,
+    };
+    let material = StressMaterial {
+        compression: weak,
+        tension: weak,
+        shear: weak,
+        friction: 0.0,
+    };
+    let strict = StressSettings {
+        max_iterations: 1,
+        tolerance: 0.0,
+        wear_residual: 1e-12,
+        ..Default::default()
+    };
+    let mut solver = StressSolver::new(graph.clone(), nodes.clone(), material, strict).unwrap();
+    let step = solver.step(&loads).unwrap();
+    assert!(step.solve.residual > 1e-12, "{step:?}");
+    assert!(
+        step.damaged.is_empty() && step.broken.is_empty(),
+        "{step:?}"
+    );
+    assert_eq!(solver.graph().alive_bond_count(), graph.bonds().len());
+    // Without the guard the same step breaks bonds on the unconverged stresses.
+    let loose = StressSettings {
+        wear_residual: f64::INFINITY,
+        ..strict
+    };
+    let mut solver = StressSolver::new(graph, nodes, material, loose).unwrap();
+    assert!(!solver.step(&loads).unwrap().broken.is_empty());
+}
+
+/// Mohr–Coulomb: compression across a bond raises its shear limits by `friction · σ`.
+/// A cube resting on the ground and pushed sideways holds with friction and slides
+/// (its bond breaks in shear) without it.
+#[test]
+fn friction_lets_a_pressed_joint_carry_more_shear() {
+    let nodes = vec![node([0.0, 0.5, 0.0], 1.0)];
+    let bonds = vec![bond(0, WORLD, [0.0, 0.0, 0.0], [0.0, -1.0, 0.0], 1.0)];
+    let graph = SupportGraph::new(1, bonds).unwrap();
+    let mut loads = gravity(&nodes);
+    // A sideways push of 30% of the weight: shear 0.3·m·g over the unit area.
+    loads[0].force[0] = 0.3 * G * MASS;
+    let probe = {
+        let mut s =
+            StressSolver::new(graph.clone(), nodes.clone(), unbreakable(), settings(50)).unwrap();
+        s.solve(&loads).unwrap();
+        s.stresses()[0]
+    };
+    // The weight (and the bend of the push) press the joint shut.
+    assert!(
+        probe.compression >= G * MASS && probe.shear > 0.0,
+        "{probe:?}"
+    );
+    let never = StressLimits {
+        elastic: f64::INFINITY,
+        fatal: f64::INFINITY,
+    };
+    // A shear limit below the push (and below the bend the push adds about the joint).
+    let cohesion = StressLimits {
+        elastic: 0.5 * probe.shear,
+        fatal: 0.5 * probe.shear,
+    };
+    let material = |friction| StressMaterial {
+        compression: never,
+        tension: never,
+        shear: cohesion,
+        friction,
+    };
+    let broken = |friction| {
+        let mut s = StressSolver::new(
+            graph.clone(),
+            nodes.clone(),
+            material(friction),
+            settings(50),
+        )
+        .unwrap();
+        s.step(&loads).unwrap().broken
+    };
+    assert_eq!(broken(0.0), vec![0], "no friction: the joint slides");
+    // 0.6 · σ_c adds at least 0.6·m·g to the limit, more than the shear.
+    assert!(
+        broken(0.6).is_empty(),
+        "with friction the pressed joint holds"
+    );
 }
