@@ -17,15 +17,42 @@ pub(crate) fn fragment_shapes(
     fragment: &Fragment,
     kind: &ColliderKind,
 ) -> Option<Vec<SharedShape>> {
-    let hulls = match kind {
+    let hulls = fragment_hulls(fragment, kind)?;
+    let shapes: Vec<SharedShape> = hulls.iter().filter_map(hull_shape).collect();
+    (!shapes.is_empty()).then_some(shapes)
+}
+
+/// [`fragment_shapes`] scaled by `scale` (below 1) about the fragment's centre of mass:
+/// each face moves in by `1 − scale` of its distance from the centre, so that fragments
+/// built against each other (a structure's) leave a gap between their colliders, and
+/// one knocked free slides out past its neighbours instead of being pressed against
+/// their shared faces (which Rapier resolves with large normal forces, and so large
+/// friction).
+pub(crate) fn shrunk_fragment_shapes(
+    fragment: &Fragment,
+    kind: &ColliderKind,
+    scale: f32,
+) -> Option<Vec<SharedShape>> {
+    let c = fragment.mass.centroid.map(|v| v as f32);
+    let mut hulls = fragment_hulls(fragment, kind)?;
+    for hull in &mut hulls {
+        for p in &mut hull.points {
+            *p = [0, 1, 2].map(|k| c[k] + (p[k] - c[k]) * scale);
+        }
+    }
+    let shapes: Vec<SharedShape> = hulls.iter().filter_map(hull_shape).collect();
+    (!shapes.is_empty()).then_some(shapes)
+}
+
+/// The convex hulls that stand for a fragment's collider.
+fn fragment_hulls(fragment: &Fragment, kind: &ColliderKind) -> Option<Vec<ConvexHull>> {
+    Some(match kind {
         ColliderKind::Hull { max_points } => vec![fragment.convex_hull(*max_points).ok()?],
         ColliderKind::ContainingHull { max_points } => {
             vec![fragment.collider_hull(*max_points).ok()?]
         }
         ColliderKind::Decomposition(options) => fragment.convex_decomposition(options).ok()?,
-    };
-    let shapes: Vec<SharedShape> = hulls.iter().filter_map(hull_shape).collect();
-    (!shapes.is_empty()).then_some(shapes)
+    })
 }
 
 /// A hull as a parry convex polyhedron, taken as it is (it is convex already, checked

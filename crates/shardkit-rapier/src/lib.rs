@@ -48,7 +48,9 @@ pub use scenes::{
     run_scene, run_scene_with_delay, scene, scene_with_delay, Scene, SceneRun, SceneStep,
     SCENE_NAMES,
 };
-pub use structure::{StructureId, StructureMaterial, StructureParts, StructureView, ANCHOR_MARGIN};
+pub use structure::{
+    StructureId, StructureMaterial, StructureParts, StructureView, ANCHOR_MARGIN, COLLIDER_GAP,
+};
 pub use world::{
     DamageStates, DestructionWorld, FractureReport, Motion, ObjectId, ObjectKind, ObjectView,
     StepReport, WorldError, WorldEvent, WorldOptions,

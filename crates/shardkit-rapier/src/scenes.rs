@@ -125,9 +125,9 @@ const IDENTITY: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
 /// - `stress`: 20 crates and bunnies dropped at once, 20 pieces each (plane cuts for
 ///   crates, Voronoi cells for bunnies), under the default budgets (2 fractures a step,
 ///   400 fragments).
-/// - `wall-collapse`: a 4 × 2.5 m masonry wall of 80 bonded pieces anchored on the floor,
-///   shot at its lower middle; the bonds near the shot break, the stress solver decides
-///   what the part above does.
+/// - `wall-collapse`: a 4 × 2.5 m brick wall (80 bricks in running bond, bonded by their
+///   joints) anchored on the floor, its lower middle shot out by four balls; the bonds
+///   near the shots break, the stress solver decides what the part above does.
 /// - `bridge`: an 8 m span of 48 bonded pieces anchored at both ends, hit at its middle
 ///   from above.
 /// - `house`: a floor slab, four walls and a roof, bonded where they meet, anchored on

@@ -16,7 +16,7 @@
 //! bond left is free debris. A part that an impact knocks out of a fixed island moves on
 //! with the body that struck it (a perfectly inelastic blow).
 
-use crate::colliders::{fragment_mass, fragment_shapes};
+use crate::colliders::{fragment_mass, shrunk_fragment_shapes};
 use crate::impacts::Hit;
 use crate::material::ColliderKind;
 use crate::world::{
@@ -144,6 +144,34 @@ pub struct StructureView<'a> {
     pub fragments: &'a [Arc<Fragment>],
 }
 
+/// Each structure fragment's collider is its hull shrunk about its centre of mass so that
+/// no face moves in by more than this (in metres) nor by more than 1% of the fragment's
+/// size: neighbours that share a face then leave a gap between their colliders, and a
+/// block knocked free slides out of a wall instead of being pressed against its
+/// neighbours, while a structure resting on the ground settles by less than a millimetre.
+pub const COLLIDER_GAP: f32 = 1e-3;
+
+/// The scale about its centre of mass that shrinks `fragment`'s hull by
+/// [`COLLIDER_GAP`] at most.
+fn collider_scale(fragment: &Fragment) -> f32 {
+    let c = fragment.mass.centroid;
+    let reach = fragment
+        .solid
+        .mesh()
+        .positions()
+        .iter()
+        .map(|p| {
+            let d = [0, 1, 2].map(|k| p[k] as f64 - c[k]);
+            (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()
+        })
+        .fold(0.0, f64::max) as f32;
+    if reach > 0.0 {
+        1.0 - (COLLIDER_GAP / reach).min(0.01)
+    } else {
+        1.0
+    }
+}
+
 /// A structure in the world.
 pub(crate) struct StructureState {
     pub(crate) solver: StressSolver,
@@ -225,7 +253,10 @@ impl DestructionWorld {
         }
         let shapes = fragments
             .iter()
-            .map(|f| fragment_shapes(f, &material.collider).ok_or(WorldError::NoCollider))
+            .map(|f| {
+                shrunk_fragment_shapes(f, &material.collider, collider_scale(f))
+                    .ok_or(WorldError::NoCollider)
+            })
             .collect::<Result<Vec<_>, _>>()?;
         let nodes: Vec<StressNode> = fragments
             .iter()
@@ -414,7 +445,8 @@ impl DestructionWorld {
                     // A solve cut short by the iteration budget goes on from where it
                     // stopped at the next step (warm start), even under the same loads.
                     st.wearing = !step.damaged.is_empty()
-                        || step.solve.iterations >= st.material.solver.max_iterations;
+                        || step.solve.iterations >= st.material.solver.max_iterations
+                        || step.solve.residual > st.material.solver.wear_residual;
                     broken.extend(step.broken);
                     splits.extend(step.splits);
                 }
@@ -577,14 +609,19 @@ impl DestructionWorld {
     }
 
     /// A hard impact on an island that was fixed went into the world, and the body that
-    /// struck it bounced off. Where the impact broke a part free, the part and the striker
-    /// move on together instead (a perfectly inelastic blow, the striker's strongest hit
-    /// only): both take the velocity of their common centre of mass, so that the striker's
-    /// momentum before the blow is conserved.
+    /// struck it bounced off. Where the impact broke parts free, those parts and the
+    /// striker move on together instead (a perfectly inelastic blow, from the striker's
+    /// strongest hit only). Each part released within `impact_radius` of the blow's point
+    /// takes a share `k = 1 − d/r` of the striker's velocity after it, `u` (`d` the
+    /// distance of its centre of mass), the part that was struck, if released, all of it;
+    /// `u` follows
+    /// from the striker's momentum before the blow, which is conserved:
+    /// `u · (m_s + Σ k·m) = m_s · v_before`. Kinetic energy only falls (`k ≤ 1`).
     fn pass_on_impacts(&mut self, id: StructureId, hits: &[(u32, Hit)], released: &[ObjectId]) {
         let st = &self.structures[&id];
         let strength = st.material.impact_strength;
-        // The strongest hit of each striker on a released part.
+        let radius = st.material.impact_radius as f32;
+        // The strongest hard hit of each striker.
         let mut blows: BTreeMap<ObjectId, (ObjectId, Hit)> = BTreeMap::new();
         for &(node, h) in hits {
             let island = st.solver.graph().island_of(node);
@@ -593,7 +630,7 @@ impl DestructionWorld {
             else {
                 continue;
             };
-            if h.force < strength || !released.contains(&part) {
+            if h.force < strength {
                 continue;
             }
             let e = blows.entry(striker).or_insert((part, h));
@@ -601,21 +638,47 @@ impl DestructionWorld {
                 *e = (part, h);
             }
         }
+        let mut moved: BTreeSet<ObjectId> = BTreeSet::new();
         for (striker, (part, h)) in blows {
-            let (Some(s), Some(p)) = (self.objects.get(&striker), self.objects.get(&part)) else {
+            let Some(s) = self.objects.get(&striker) else {
                 continue;
             };
-            let (sb, pb) = (s.body, p.body);
-            let (ms, mp) = (s.mass as f32, p.mass as f32);
-            if !self.physics.bodies[sb].is_dynamic() || ms <= 0.0 || mp <= 0.0 {
+            let (sb, ms) = (s.body, s.mass as f32);
+            if !self.physics.bodies[sb].is_dynamic() || ms <= 0.0 {
                 continue;
             }
-            // The striker's velocity before the blow, and the common one after.
-            // The striker received the opposite of the part's impulse.
+            // The parts that share the blow, with their shares; each moves once.
+            let mut shares: Vec<(RigidBodyHandle, f32, f32)> = Vec::new();
+            for &object in released {
+                let Some(o) = self.objects.get(&object) else {
+                    continue;
+                };
+                let body = &self.physics.bodies[o.body];
+                let com = body.position().transform_point(o.local_com);
+                let d = (com - h.point).length();
+                let k = if object == part {
+                    1.0
+                } else if radius > 0.0 && d < radius {
+                    1.0 - d / radius
+                } else {
+                    0.0
+                };
+                if k > 0.0 && o.mass > 0.0 && body.is_dynamic() && moved.insert(object) {
+                    shares.push((o.body, o.mass as f32, k));
+                }
+            }
+            if shares.is_empty() {
+                continue;
+            }
+            // The striker's velocity before the blow: it received the opposite of the
+            // struck part's impulse.
             let before = self.physics.bodies[sb].linvel() + h.impulse / ms;
-            let common = before * (ms / (ms + mp));
-            self.physics.bodies[sb].set_linvel(common, true);
-            self.physics.bodies[pb].set_linvel(common, true);
+            let weight: f32 = shares.iter().map(|&(_, m, k)| m * k).sum();
+            let u = before * (ms / (ms + weight));
+            self.physics.bodies[sb].set_linvel(u, true);
+            for (body, _, k) in shares {
+                self.physics.bodies[body].set_linvel(u * k, true);
+            }
         }
     }
 

@@ -1,6 +1,6 @@
 //! The named scenes of structures that stand and collapse by load: `wall-collapse`,
 //! `bridge`, `house` and `glass-frame`. Their fragments are made at load, seeded by the
-//! world's seed.
+//! world's seed (the wall's bricks are laid the same for every seed).
 
 use crate::scenes::{floor, Action};
 use crate::structure::{StructureMaterial, StructureParts};
@@ -62,6 +62,44 @@ fn voronoi_pieces(mesh: Mesh, count: usize, seed: u64) -> Result<Vec<Solid>, Wor
     Ok(pieces.into_iter().map(|f| f.solid).collect())
 }
 
+/// A wall of `courses` courses of bricks laid in running bond (each course shifted by
+/// half a brick, with half bricks at its ends) in the box of `size` at `min`, `per_course`
+/// whole bricks long, and the bonds where the bricks' faces meet (the mortar joints).
+fn brick_wall(
+    min: [f32; 3],
+    size: [f32; 3],
+    courses: usize,
+    per_course: usize,
+) -> Result<(Vec<Solid>, Vec<shardkit::Bond>), WorldError> {
+    let (length, height) = (size[0] / per_course as f32, size[1] / courses as f32);
+    let mut meshes = Vec::new();
+    for course in 0..courses {
+        let y = min[1] + course as f32 * height;
+        // Joints along the course, from one end to the other.
+        let mut joints: Vec<f32> = (0..=per_course).map(|i| i as f32 * length).collect();
+        if course % 2 == 1 {
+            joints = std::iter::once(0.0)
+                .chain((0..per_course).map(|i| (i as f32 + 0.5) * length))
+                .chain(std::iter::once(size[0]))
+                .collect();
+        }
+        for pair in joints.windows(2) {
+            let brick = box_mesh(
+                [min[0] + pair[0], y, min[2]],
+                [pair[1] - pair[0], height, size[2]],
+            )?;
+            meshes.push(all_faces_bond(&brick)?);
+        }
+    }
+    let refs: Vec<&Mesh> = meshes.iter().collect();
+    let bonds = shardkit::fragment_bonds(&refs, &shardkit::BondOptions::default());
+    let solids = meshes
+        .into_iter()
+        .map(solid)
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok((solids, bonds))
+}
+
 /// `mesh` with every face of the cap material, so that parts built apart (a wall and the
 /// slab it stands on) bond where their faces meet, as fragments of one body do.
 fn all_faces_bond(mesh: &Mesh) -> Result<Mesh, WorldError> {
@@ -71,8 +109,8 @@ fn all_faces_bond(mesh: &Mesh) -> Result<Mesh, WorldError> {
 }
 
 /// Limits of brittle masonry (no wear before the fatal limit): 4 MPa in compression,
-/// 0.2 MPa in tension and in shear, twice the largest stress that a standing wall of the
-/// `wall-collapse` scene puts on its bonds.
+/// 0.2 MPa in tension and in shear, several times the largest stress that a standing
+/// Voronoi wall of 80 pieces puts on its bonds.
 fn masonry() -> StressMaterial {
     let limits = |fatal: f64| StressLimits {
         elastic: fatal,
@@ -82,6 +120,7 @@ fn masonry() -> StressMaterial {
         compression: limits(4e6),
         tension: limits(2e5),
         shear: limits(2e5),
+        friction: 0.0,
     }
 }
 
@@ -93,6 +132,36 @@ fn masonry_structure() -> StructureMaterial {
         toughness: 1000.0,
         impact_strength: 20_000.0,
         impact_radius: 0.9,
+        ..Default::default()
+    }
+}
+
+/// Brickwork in lime mortar: the mortar holds 20 kPa in tension and 5 kPa in shear
+/// (both fatal at once), and a joint pressed shut grips by Coulomb friction 0.7, so a bed
+/// joint under the wall's weight holds where a joint that hangs lets go. Impacts from
+/// 60 kN (a shot, not a falling brick) wear the joints within 0.6 m, which break under
+/// 8,000 N·s per m² of joint; at
+/// most two joints break by stress in one step, the most overstressed first, so that
+/// cracks run from where the load is worst.
+fn brickwork() -> StructureMaterial {
+    let limits = |fatal: f64| StressLimits {
+        elastic: fatal,
+        fatal,
+    };
+    StructureMaterial {
+        stress: StressMaterial {
+            compression: limits(4e6),
+            tension: limits(2e4),
+            shear: limits(5e3),
+            friction: 0.7,
+        },
+        solver: shardkit::StressSettings {
+            max_breaks: 2,
+            ..Default::default()
+        },
+        toughness: 8000.0,
+        impact_strength: 60_000.0,
+        impact_radius: 0.6,
         ..Default::default()
     }
 }
@@ -113,21 +182,34 @@ pub(crate) fn structure_scene(
     Some(build(options, script))
 }
 
-/// A 4 × 2.5 × 0.3 m masonry wall of 80 Voronoi pieces standing on the floor (anchored
-/// where it touches it), shot at its lower middle by a 0.15 m steel ball at 40 m/s.
+/// A 4 × 2.5 × 0.3 m brick wall (10 courses of 0.5 × 0.25 m bricks in running bond,
+/// [`brickwork`]) standing on the floor (anchored where it touches it), its lower middle
+/// shot out by four 0.25 m steel balls at 30 m/s, a quarter of a second apart.
 fn wall_collapse(
     options: WorldOptions,
     script: &mut Vec<(u64, Action)>,
 ) -> Result<DestructionWorld, WorldError> {
     let mut w = floored(options)?;
-    let wall = box_mesh([-2.0, 0.0, -0.15], [4.0, 2.5, 0.3])?;
+    let (fragments, bonds) = brick_wall([-2.0, 0.0, -0.15], [4.0, 2.5, 0.3], 10, 8)?;
     let parts = StructureParts {
-        fragments: voronoi_pieces(wall, 80, options.seed)?,
+        fragments,
+        bonds: Some(bonds),
         anchor_to_statics: true,
         ..Default::default()
     };
-    w.add_structure(parts, [0.0; 3], IDENTITY, masonry_structure())?;
-    fire_steel(script, 10, [0.0, 0.6, 4.0], [0.0, 0.0, -40.0], 0.15);
+    w.add_structure(parts, [0.0; 3], IDENTITY, brickwork())?;
+    for (i, (x, y)) in [(-0.4, 0.35), (0.4, 0.35), (-0.4, 0.85), (0.4, 0.85)]
+        .into_iter()
+        .enumerate()
+    {
+        fire_steel(
+            script,
+            10 + 15 * i as u64,
+            [x, y, 4.0],
+            [0.0, 0.0, -30.0],
+            0.25,
+        );
+    }
     Ok(w)
 }
 
@@ -256,6 +338,7 @@ fn glass_frame(
             compression: glass_limits(1e8),
             tension: glass_limits(3e5),
             shear: glass_limits(3e5),
+            friction: 0.0,
         },
         impact_strength: 200.0,
         toughness: 2000.0,

@@ -19,11 +19,13 @@ use std::path::PathBuf;
 
 /// Each golden: its file in `tests/goldens`, the scene, its length and its seed.
 /// `physics.json`: a bunny dropped 3 m breaks into 32 Voronoi cells at the contact, which
-/// scatter and come to rest over the floor. `structure.json` (issue 15): the masonry wall
-/// of `wall-collapse` is shot and its bonds break by impact and by load.
+/// scatter and come to rest over the floor. `structure.json` (issue 15): the concrete span
+/// of `bridge` (Voronoi pieces of seeded sites; `wall-collapse`'s bricks are laid the same
+/// for every seed, so its hash would not see the seed) is struck and its bonds break by
+/// impact and by load.
 const GOLDENS: [(&str, &str, u64, u64); 2] = [
     ("physics.json", "bunny-drop", 240, 7),
-    ("structure.json", "wall-collapse", 120, 7),
+    ("structure.json", "bridge", 120, 7),
 ];
 
 fn golden_path(file: &str) -> PathBuf {

@@ -251,7 +251,7 @@ fn standing_structures_stay_put_for_20_seconds() {
 
 #[test]
 fn the_same_seed_gives_the_same_structure_scene() {
-    for name in ["wall-collapse", "glass-frame"] {
+    for name in ["wall-collapse", "bridge", "glass-frame"] {
         let run = |seed| {
             let mut s = scene(name, seed).unwrap();
             let mut broken = 0;
@@ -263,7 +263,11 @@ fn the_same_seed_gives_the_same_structure_scene() {
         let (a, broken) = run(5);
         assert_eq!(a, run(5).0, "{name}");
         assert!(broken > 0, "{name}: the shot breaks bonds");
-        assert_ne!(a, run(6).0, "{name}: another seed, another structure");
+        // The wall's bricks are laid the same for every seed; the other scenes' pieces
+        // are Voronoi cells of seeded sites.
+        if name != "wall-collapse" {
+            assert_ne!(a, run(6).0, "{name}: another seed, another structure");
+        }
     }
 }
 
@@ -417,4 +421,47 @@ fn a_prefractured_structure_comes_back_from_a_glb_with_its_bonds() {
         assert_eq!(w.step().bonds_broken, 0);
     }
     assert_eq!(before, node_positions(&w, id), "anchored, it does not move");
+}
+
+/// `wall-collapse` (issue 15): the four shots knock the bricks of the wall's lower middle
+/// out of it (they slide out past their neighbours, whose colliders leave a gap), and the
+/// wall's sides, whose bed joints the wall's weight presses shut, stay anchored.
+#[test]
+fn wall_collapse_shoots_out_its_lower_middle_and_its_sides_stand() {
+    let mut s = scene("wall-collapse", 1).unwrap();
+    let id = s.world.structures().next().unwrap().id;
+    let start = node_positions(&s.world, id);
+    for _ in 0..300 {
+        s.step();
+    }
+    let end = node_positions(&s.world, id);
+    let st = s.world.structure(id).unwrap();
+    let graph = st.solver.graph();
+    let fixed = |node: usize| {
+        let island = graph.island_of(node as u32);
+        st.islands
+            .get(&island)
+            .and_then(|o| s.world.object(*o))
+            .is_some_and(|o| s.world.physics().bodies[o.body].is_fixed())
+    };
+    let (mut shot, mut out, mut side, mut standing) = (0, 0, 0, 0);
+    for (node, (p, q)) in start.iter().zip(&end).enumerate() {
+        if p[0].abs() < 0.5 && p[1] < 1.0 {
+            shot += 1;
+            out += usize::from(distance(*p, *q) > 0.2);
+        }
+        if p[0].abs() > 1.25 {
+            side += 1;
+            standing += usize::from(fixed(node) && distance(*p, *q) < 1e-3);
+        }
+    }
+    assert!(shot > 0 && side > 0);
+    assert!(
+        out * 10 >= shot * 9,
+        "{out} of the {shot} shot bricks left the wall"
+    );
+    assert!(
+        standing * 10 >= side * 9,
+        "{standing} of the {side} side bricks stand"
+    );
 }
