@@ -38,6 +38,7 @@ mod jobs;
 mod material;
 mod scenes;
 mod structure;
+mod structure_on_hit;
 mod structure_scenes;
 mod world;
 
@@ -51,6 +52,7 @@ pub use scenes::{
 pub use structure::{
     StructureId, StructureMaterial, StructureParts, StructureView, ANCHOR_MARGIN, COLLIDER_GAP,
 };
+pub use structure_on_hit::StructureOnHit;
 pub use world::{
     DamageStates, DestructionWorld, FractureReport, Motion, ObjectId, ObjectKind, ObjectView,
     StepReport, WorldError, WorldEvent, WorldOptions,

@@ -189,7 +189,7 @@ pub(crate) struct StructureState {
     wearing: bool,
 }
 
-fn check_structure_material(m: &StructureMaterial) -> Result<(), WorldError> {
+pub(crate) fn check_structure_material(m: &StructureMaterial) -> Result<(), WorldError> {
     let ok = m.density.is_finite()
         && m.density > 0.0
         && m.impact_strength.is_finite()
@@ -299,7 +299,11 @@ impl DestructionWorld {
 
     /// The bonds from `fragments` (placed at `pose`) to the static boxes they touch, in
     /// the structure's frame.
-    fn static_anchor_bonds(&self, fragments: &[Arc<Fragment>], pose: &Pose) -> Vec<Bond> {
+    pub(crate) fn static_anchor_bonds(
+        &self,
+        fragments: &[Arc<Fragment>],
+        pose: &Pose,
+    ) -> Vec<Bond> {
         let to_world = |p: [f32; 3]| pose.transform_point(Vector::from_array(p)).to_array();
         let placed: Vec<shardkit::Mesh> = fragments
             .iter()

@@ -359,6 +359,8 @@ pub struct DestructionWorld {
     /// The structure and node of each structure collider.
     pub(crate) node_of: HashMap<ColliderHandle, (StructureId, u32)>,
     pub(crate) next_structure: u64,
+    /// Objects that become structures at their first hard hit.
+    pub(crate) latent: BTreeMap<ObjectId, crate::structure_on_hit::Latent>,
 }
 
 fn finite3(v: [f32; 3]) -> bool {
@@ -465,6 +467,7 @@ impl DestructionWorld {
             structures: BTreeMap::new(),
             node_of: HashMap::new(),
             next_structure: 1,
+            latent: BTreeMap::new(),
         })
     }
 
@@ -892,7 +895,8 @@ impl DestructionWorld {
         self.physics.step_with_events(&(), &self.hits);
         report.physics_ms = t0.elapsed().as_secs_f64() * 1e3;
         self.time += self.options.dt as f64;
-        let hits = self.hits.take();
+        let mut hits = self.hits.take();
+        self.wake_struck_structures(&mut hits);
         let hits = self.step_structures(hits, &mut report);
         self.handle_hits(&hits);
         let t1 = Instant::now();
@@ -1361,6 +1365,7 @@ impl DestructionWorld {
         let Some(o) = self.objects.remove(&id) else {
             return false;
         };
+        self.latent.remove(&id);
         for c in &o.colliders {
             self.by_collider.remove(c);
             self.node_of.remove(c);

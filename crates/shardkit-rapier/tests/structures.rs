@@ -4,8 +4,8 @@
 
 use shardkit::{builtin, plane_split, Anchor, Bond, CutOptions, Plane, Solid};
 use shardkit_rapier::{
-    scene, DestructionWorld, ObjectKind, StructureId, StructureMaterial, StructureParts,
-    WorldError, WorldOptions,
+    scene, DestructionWorld, ObjectKind, StructureId, StructureMaterial, StructureOnHit,
+    StructureParts, WorldError, WorldOptions,
 };
 
 const IDENTITY: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
@@ -464,4 +464,99 @@ fn wall_collapse_shoots_out_its_lower_middle_and_its_sides_stand() {
         standing * 10 >= side * 9,
         "{standing} of the {side} side bricks stand"
     );
+}
+
+/// A wall added whole becomes a structure at its first hard hit (issue 15: fragments made
+/// "at the first hit"): it stands as one fixed body under its own weight; the ball's hit
+/// breaks it into its Voronoi pieces, bonded and anchored, wears the bonds near the hit
+/// and knocks pieces out; the structure's mass is the wall's.
+#[test]
+fn a_wall_becomes_a_structure_at_its_first_hard_hit() {
+    let mut w = world();
+    let wall = builtin::cube(1.0)
+        .map_positions(|p| [p[0] * 3.0, (p[1] + 0.5) * 2.0, p[2] * 0.3])
+        .unwrap();
+    let parts = StructureOnHit {
+        solid: Solid::new(wall).unwrap(),
+        method: shardkit::Method::Voronoi(shardkit::VoronoiOptions {
+            sites: shardkit::Sites::Uniform { count: 30 },
+            seed: 2,
+            caps: Default::default(),
+            parallel: false,
+        }),
+        anchors: Vec::new(),
+        anchor_to_statics: true,
+    };
+    let material = StructureMaterial {
+        impact_strength: 20_000.0,
+        impact_radius: 0.6,
+        ..Default::default()
+    };
+    let object = w
+        .add_structure_on_hit(parts, [0.0; 3], IDENTITY, material)
+        .unwrap();
+    let body = w.object(object).unwrap().body;
+    assert!(w.physics().bodies[body].is_fixed(), "the floor anchors it");
+    let mass = w.object(object).unwrap().mass;
+    for _ in 0..30 {
+        w.step();
+    }
+    assert!(w.object(object).is_some() && w.structures().next().is_none());
+    w.spawn_projectile([0.0, 0.6, 3.0], [0.0, 0.0, -30.0], 0.2, 7800.0)
+        .unwrap();
+    let mut broken = 0;
+    for _ in 0..60 {
+        broken = broken.max(w.step().bonds_broken);
+    }
+    assert!(w.object(object).is_none(), "the whole wall is gone");
+    let st = w.structures().next().expect("the hit made a structure");
+    assert_eq!(st.fragments.len(), 30);
+    assert!(broken > 0, "the hit wore bonds through");
+    let total: f64 = st
+        .fragments
+        .iter()
+        .map(|f| f.mass.volume * StructureMaterial::default().density)
+        .sum();
+    // The pieces keep the volume to the fracture's 1e-6 (their cut vertices are f32).
+    assert!((total - mass).abs() <= 1e-6 * mass, "{total} != {mass}");
+    let (mut fixed, mut moving) = (0, 0);
+    for o in st.islands.values().filter_map(|o| w.object(*o)) {
+        if w.physics().bodies[o.body].is_fixed() {
+            fixed += 1;
+        } else {
+            moving += 1;
+        }
+    }
+    assert!(fixed >= 1 && moving >= 1, "{fixed} fixed, {moving} moving");
+}
+
+/// A hit below the impact strength leaves a waiting structure whole.
+#[test]
+fn a_soft_hit_leaves_a_waiting_structure_whole() {
+    let mut w = world();
+    let parts = StructureOnHit {
+        solid: Solid::new(
+            builtin::cube(1.0)
+                .map_positions(|p| [p[0], p[1] + 0.5, p[2]])
+                .unwrap(),
+        )
+        .unwrap(),
+        method: shardkit::Method::Voronoi(Default::default()),
+        anchors: Vec::new(),
+        anchor_to_statics: true,
+    };
+    let material = StructureMaterial {
+        impact_strength: 1e9,
+        ..Default::default()
+    };
+    let object = w
+        .add_structure_on_hit(parts, [0.0; 3], IDENTITY, material)
+        .unwrap();
+    w.spawn_projectile([0.0, 0.5, 3.0], [0.0, 0.0, -10.0], 0.1, 1000.0)
+        .unwrap();
+    for _ in 0..60 {
+        w.step();
+    }
+    assert!(w.object(object).is_some());
+    assert!(w.structures().next().is_none());
 }
