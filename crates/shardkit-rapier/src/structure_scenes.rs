@@ -251,8 +251,8 @@ fn bridge(
 }
 
 /// A 4 × 3 × 4 m house: a floor slab on the ground (anchored), four walls 0.2 m thick and
-/// a roof slab, each broken into Voronoi pieces and bonded where they meet; a heavy ball
-/// knocks out the corner at (+x, +z).
+/// a roof slab, each broken into Voronoi pieces and bonded where they meet; three heavy
+/// balls knock out the corner at (+x, +z), and the roof over it breaks away and sags.
 fn house(
     options: WorldOptions,
     script: &mut Vec<(u64, Action)>,
@@ -285,7 +285,17 @@ fn house(
         ..Default::default()
     };
     w.add_structure(parts, [0.0; 3], IDENTITY, masonry_structure())?;
-    fire_steel(script, 10, [5.0, 1.0, 5.0], [-20.0, 0.0, -20.0], 0.35);
+    // Three shots up the corner, a quarter of a second apart, knock it out from the
+    // floor slab to the roof.
+    for (i, y) in [0.6, 1.4, 2.2].into_iter().enumerate() {
+        fire_steel(
+            script,
+            10 + 15 * i as u64,
+            [5.0, y, 5.0],
+            [-20.0, 0.0, -20.0],
+            0.35,
+        );
+    }
     Ok(w)
 }
 

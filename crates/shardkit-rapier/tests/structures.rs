@@ -560,3 +560,75 @@ fn a_soft_hit_leaves_a_waiting_structure_whole() {
     assert!(w.object(object).is_some());
     assert!(w.structures().next().is_none());
 }
+
+/// `house` (issue 15): the shots knock out the corner at (+x, +z); a roof piece over that
+/// corner breaks away and sags (by 10 cm or more) onto what is left of the corner, and
+/// the roof over the other three quarters stays anchored through its walls.
+#[test]
+fn house_loses_its_corner_and_the_roof_over_it_sags() {
+    let mut s = scene("house", 1).unwrap();
+    let id = s.world.structures().next().unwrap().id;
+    let start = node_positions(&s.world, id);
+    for _ in 0..400 {
+        s.step();
+    }
+    let end = node_positions(&s.world, id);
+    let st = s.world.structure(id).unwrap();
+    let graph = st.solver.graph();
+    let fixed = |node: usize| {
+        st.islands
+            .get(&graph.island_of(node as u32))
+            .and_then(|o| s.world.object(*o))
+            .is_some_and(|o| s.world.physics().bodies[o.body].is_fixed())
+    };
+    let (mut fell, mut rest, mut rest_fixed) = (0, 0, 0);
+    for (node, (p, q)) in start.iter().zip(&end).enumerate() {
+        if p[1] < 2.7 {
+            continue;
+        }
+        if p[0] > 0.0 && p[2] > 0.0 {
+            fell += usize::from(p[1] - q[1] > 0.1);
+        } else {
+            rest += 1;
+            rest_fixed += usize::from(fixed(node));
+        }
+    }
+    assert!(fell >= 1, "no roof piece over the corner sagged");
+    assert_eq!(rest_fixed, rest, "the rest of the roof stands");
+}
+
+/// `bridge` (issue 15): the ball breaks the span's middle out and it falls; each half,
+/// anchored at its end, hangs on as a cantilever (the concrete carries its weight).
+#[test]
+fn bridge_loses_its_middle_and_its_halves_hang_on() {
+    let mut s = scene("bridge", 1).unwrap();
+    let id = s.world.structures().next().unwrap().id;
+    let start = node_positions(&s.world, id);
+    for _ in 0..300 {
+        s.step();
+    }
+    let end = node_positions(&s.world, id);
+    let st = s.world.structure(id).unwrap();
+    let graph = st.solver.graph();
+    let fixed = |node: usize| {
+        st.islands
+            .get(&graph.island_of(node as u32))
+            .and_then(|o| s.world.object(*o))
+            .is_some_and(|o| s.world.physics().bodies[o.body].is_fixed())
+    };
+    let (mut middle, mut fell, mut ends, mut hanging) = (0, 0, 0, 0);
+    for (node, (p, q)) in start.iter().zip(&end).enumerate() {
+        if p[0].abs() < 0.5 {
+            middle += 1;
+            fell += usize::from(p[1] - q[1] > 1.0);
+        } else if p[0].abs() > 2.5 {
+            ends += 1;
+            hanging += usize::from(fixed(node));
+        }
+    }
+    assert!(
+        middle > 0 && fell * 2 >= middle,
+        "{fell} of {middle} middle pieces fell"
+    );
+    assert_eq!(hanging, ends, "the halves' outer parts hang on");
+}
