@@ -275,6 +275,9 @@ pub struct StressSolver {
     /// The bonds' mean area, the unit of their weights.
     mean_area: f64,
     health: Vec<f64>,
+    /// Each bond's `[1 / A, 2 / (span · A)]` for its working area `A = area · health`
+    /// (zeros for a broken bond): the factors that turn its impulse into stresses.
+    stress_factors: Vec<[f64; 2]>,
     /// The inverse of each node's diagonal block (the preconditioner), row by row; zero
     /// for a node with no bond that holds.
     blocks: Vec<[f64; 36]>,
@@ -348,8 +351,9 @@ impl StressSolver {
         };
         let n = nodes.len();
         let b = graph.bonds().len();
-        Ok(StressSolver {
+        let mut solver = StressSolver {
             health: vec![1.0; b],
+            stress_factors: vec![[0.0; 2]; b],
             blocks: vec![[0.0; 36]; n],
             bonded: vec![false; n],
             links: Vec::new(),
@@ -369,7 +373,11 @@ impl StressSolver {
             levers,
             spans,
             mean_area,
-        })
+        };
+        for b in 0..b {
+            solver.refresh_stress_factors(b);
+        }
+        Ok(solver)
     }
 
     /// The support graph, with the bonds that hold and the islands.
@@ -408,14 +416,7 @@ impl StressSolver {
             .bonds()
             .iter()
             .enumerate()
-            .map(|(b, bond)| {
-                let area = bond.area * self.health[b];
-                if area > 0.0 {
-                    bond_stress(&impulses[b], bond.normal, area, self.spans[b])
-                } else {
-                    BondStress::default()
-                }
-            })
+            .map(|(b, bond)| bond_stress(&impulses[b], bond.normal, self.stress_factors[b]))
             .collect()
     }
 
@@ -470,6 +471,7 @@ impl StressSolver {
             .collect();
         for &b in &bonds {
             self.health[b as usize] = 0.0;
+            self.refresh_stress_factors(b as usize);
             self.impulses[b as usize] = BondImpulse::default();
             self.stresses[b as usize] = BondStress::default();
         }
@@ -511,12 +513,24 @@ impl StressSolver {
             if *health <= 0.0 {
                 broken.push(b);
             }
+            self.refresh_stress_factors(b as usize);
             self.blocks_stale |= self.settings.area_weighted;
         }
         broken.sort_unstable();
         broken.dedup();
         let splits = self.break_bonds(&broken);
         (broken, splits)
+    }
+
+    /// Recomputes bond `b`'s stress factors from its area, health and span.
+    fn refresh_stress_factors(&mut self, b: usize) {
+        let area = self.graph.bonds()[b].area * self.health[b].max(0.0);
+        self.stress_factors[b] = if area > 0.0 {
+            let per_area = 1.0 / area;
+            [per_area, 2.0 * per_area / self.spans[b]]
+        } else {
+            [0.0; 2]
+        };
     }
 
     /// The holding bonds laid out for the solve, and each node's 6×6 block of `A·Aᵀ`,
@@ -756,10 +770,7 @@ impl StressSolver {
                 force: scale(f, w),
                 torque: scale(t, w * length),
             };
-            let area = bonds[b].area * self.health[b];
-            if area > 0.0 {
-                self.stresses[b] = bond_stress(&impulse, bonds[b].normal, area, self.spans[b]);
-            }
+            self.stresses[b] = bond_stress(&impulse, bonds[b].normal, self.stress_factors[b]);
             self.impulses[b] = impulse;
         };
         for link in &self.links {
@@ -791,6 +802,7 @@ impl StressSolver {
                     over.push((share, b as u32));
                 } else {
                     self.health[b] *= 1.0 - share;
+                    self.refresh_stress_factors(b);
                     // A worn bond carries less of the load from now on.
                     self.blocks_stale |= self.settings.area_weighted;
                 }
@@ -1083,14 +1095,17 @@ fn solve3(m: &[[f64; 3]; 3], b: [f64; 3]) -> [f64; 3] {
     scale([dot(c0, b), dot(c1, b), dot(c2, b)], 1.0 / det)
 }
 
-/// Blast's decomposition of a bond impulse into stresses.
-fn bond_stress(impulse: &BondImpulse, normal: [f64; 3], area: f64, span: f64) -> BondStress {
+/// Blast's decomposition of a bond impulse into stresses, with the bond's
+/// `[1 / A, 2 / (span · A)]` (zeros: a broken bond, no stress).
+fn bond_stress(impulse: &BondImpulse, normal: [f64; 3], factors: [f64; 2]) -> BondStress {
+    let [per_area, lever] = factors;
+    if per_area == 0.0 {
+        return BondStress::default();
+    }
     let along = dot(impulse.force, normal);
     let across = norm(sub(impulse.force, scale(normal, along)));
     let twist = dot(impulse.torque, normal);
     let bend = norm(sub(impulse.torque, scale(normal, twist)));
-    let per_area = 1.0 / area;
-    let lever = 2.0 * per_area / span;
     let mut normal_stress = along * per_area;
     normal_stress += (bend * lever).copysign(normal_stress);
     BondStress {
