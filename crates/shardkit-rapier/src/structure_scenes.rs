@@ -65,11 +65,15 @@ fn voronoi_pieces(mesh: Mesh, count: usize, seed: u64) -> Result<Vec<Solid>, Wor
 /// A wall of `courses` courses of bricks laid in running bond (each course shifted by
 /// half a brick, with half bricks at its ends) in the box of `size` at `min`, `per_course`
 /// whole bricks long, and the bonds where the bricks' faces meet (the mortar joints).
+/// At each x of `control_joints` every course has a joint: a straight vertical joint
+/// from the floor to the top (a movement joint), across which the courses do not
+/// overlap, so that the panels on either side hold to each other by head joints alone.
 fn brick_wall(
     min: [f32; 3],
     size: [f32; 3],
     courses: usize,
     per_course: usize,
+    control_joints: &[f32],
 ) -> Result<(Vec<Solid>, Vec<shardkit::Bond>), WorldError> {
     let (length, height) = (size[0] / per_course as f32, size[1] / courses as f32);
     let mut meshes = Vec::new();
@@ -83,6 +87,13 @@ fn brick_wall(
                 .chain(std::iter::once(size[0]))
                 .collect();
         }
+        for &x in control_joints {
+            let at = x - min[0];
+            if !joints.iter().any(|j| (j - at).abs() < 1e-4 * size[0]) {
+                joints.push(at);
+            }
+        }
+        joints.sort_by(f32::total_cmp);
         for pair in joints.windows(2) {
             let brick = box_mesh(
                 [min[0] + pair[0], y, min[2]],
@@ -183,14 +194,16 @@ pub(crate) fn structure_scene(
 }
 
 /// A 4 × 2.5 × 0.3 m brick wall (10 courses of 0.5 × 0.25 m bricks in running bond,
-/// [`brickwork`]) standing on the floor (anchored where it touches it), its lower middle
-/// shot out by four 0.25 m steel balls at 30 m/s, a quarter of a second apart.
+/// [`brickwork`], with movement joints 1 m either side of its middle) standing on the
+/// floor (anchored where it touches it), its lower middle shot out by four 0.25 m steel
+/// balls at 30 m/s, a quarter of a second apart: the middle panel above the hole hangs
+/// on its head joints, which let go, and it falls; the side panels stand.
 fn wall_collapse(
     options: WorldOptions,
     script: &mut Vec<(u64, Action)>,
 ) -> Result<DestructionWorld, WorldError> {
     let mut w = floored(options)?;
-    let (fragments, bonds) = brick_wall([-2.0, 0.0, -0.15], [4.0, 2.5, 0.3], 10, 8)?;
+    let (fragments, bonds) = brick_wall([-2.0, 0.0, -0.15], [4.0, 2.5, 0.3], 10, 8, &[-1.0, 1.0])?;
     let parts = StructureParts {
         fragments,
         bonds: Some(bonds),

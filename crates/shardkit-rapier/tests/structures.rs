@@ -424,10 +424,11 @@ fn a_prefractured_structure_comes_back_from_a_glb_with_its_bonds() {
 }
 
 /// `wall-collapse` (issue 15): the four shots knock the bricks of the wall's lower middle
-/// out of it (they slide out past their neighbours, whose colliders leave a gap), and the
-/// wall's sides, whose bed joints the wall's weight presses shut, stay anchored.
+/// out of it (they slide out past their neighbours, whose colliders leave a gap); the
+/// panel above the hole, held to the side panels by the head joints of its movement
+/// joints alone, lets go and falls; the side panels stand where they were.
 #[test]
-fn wall_collapse_shoots_out_its_lower_middle_and_its_sides_stand() {
+fn wall_collapse_the_part_above_falls_and_the_sides_stand() {
     let mut s = scene("wall-collapse", 1).unwrap();
     let id = s.world.structures().next().unwrap().id;
     let start = node_positions(&s.world, id);
@@ -435,35 +436,33 @@ fn wall_collapse_shoots_out_its_lower_middle_and_its_sides_stand() {
         s.step();
     }
     let end = node_positions(&s.world, id);
-    let st = s.world.structure(id).unwrap();
-    let graph = st.solver.graph();
-    let fixed = |node: usize| {
-        let island = graph.island_of(node as u32);
-        st.islands
-            .get(&island)
-            .and_then(|o| s.world.object(*o))
-            .is_some_and(|o| s.world.physics().bodies[o.body].is_fixed())
-    };
-    let (mut shot, mut out, mut side, mut standing) = (0, 0, 0, 0);
-    for (node, (p, q)) in start.iter().zip(&end).enumerate() {
-        if p[0].abs() < 0.5 && p[1] < 1.0 {
-            shot += 1;
-            out += usize::from(distance(*p, *q) > 0.2);
+    let (mut shot, mut out, mut above, mut fell, mut side, mut standing) = (0, 0, 0, 0, 0, 0);
+    for (p, q) in start.iter().zip(&end) {
+        let moved = distance(*p, *q);
+        if p[0].abs() < 0.5 {
+            if p[1] < 1.0 {
+                shot += 1;
+                out += usize::from(moved > 0.2);
+            } else {
+                above += 1;
+                fell += usize::from(p[1] - q[1] > 0.5);
+            }
         }
-        if p[0].abs() > 1.25 {
+        if p[0].abs() > 1.0 {
             side += 1;
-            standing += usize::from(fixed(node) && distance(*p, *q) < 1e-3);
+            standing += usize::from(moved < 0.05);
         }
     }
-    assert!(shot > 0 && side > 0);
+    assert!(shot > 0 && above > 0 && side > 0);
     assert!(
         out * 10 >= shot * 9,
         "{out} of the {shot} shot bricks left the wall"
     );
     assert!(
-        standing * 10 >= side * 9,
-        "{standing} of the {side} side bricks stand"
+        fell * 10 >= above * 9,
+        "{fell} of the {above} bricks above the hole fell"
     );
+    assert_eq!(standing, side, "{standing} of the {side} side bricks stand");
 }
 
 /// A wall added whole becomes a structure at its first hard hit (issue 15: fragments made
