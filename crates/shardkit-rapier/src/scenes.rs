@@ -131,8 +131,7 @@ const IDENTITY: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
 /// - `bridge`: an 8 m span of 48 bonded pieces anchored at both ends, hit at its middle
 ///   from above.
 /// - `house`: a floor slab, four walls and a roof, bonded where they meet, anchored on
-///   the floor; three balls knock out a corner, and the roof over it
-///   breaks away and sags onto what is left.
+///   the floor; a ball knocks out a corner.
 /// - `glass-frame`: the glass pane broken ahead of time into 60 shards held by bonds and by
 ///   the four bars of its frame; a ball shoots through it.
 ///

@@ -393,7 +393,10 @@ impl DestructionWorld {
             None => Vector::ZERO,
         };
         let body = match motion {
-            Some(m) => RigidBodyBuilder::dynamic().linvel(linvel).angvel(m.angvel),
+            Some(m) => RigidBodyBuilder::dynamic()
+                .linvel(linvel)
+                .angvel(m.angvel)
+                .ccd_enabled(true),
             None => RigidBodyBuilder::fixed(),
         }
         .pose(pose)
@@ -444,7 +447,7 @@ impl DestructionWorld {
             let (mut broken, mut splits) = st.solver.damage_bonds(&wear);
             let quiet = wear.is_empty() && !st.wearing && loads == st.last_loads;
             if !quiet {
-                if let Ok(step) = st.solver.step(&loads) {
+                if let Ok(step) = solve_to_wear(&mut st.solver, &loads, &st.material.solver) {
                     report.residual = report.residual.max(step.solve.residual);
                     // A solve cut short by the iteration budget goes on from where it
                     // stopped at the next step (warm start), even under the same loads.
@@ -681,7 +684,10 @@ impl DestructionWorld {
             let u = before * (ms / (ms + weight));
             self.physics.bodies[sb].set_linvel(u, true);
             for (body, _, k) in shares {
-                self.physics.bodies[body].set_linvel(u * k, true);
+                // A part knocked out this fast can pass through the floor in one step.
+                let b = &mut self.physics.bodies[body];
+                b.set_linvel(u * k, true);
+                b.enable_ccd(true);
             }
         }
     }
@@ -702,6 +708,7 @@ impl DestructionWorld {
             let b = &mut self.physics.bodies[body];
             if !b.is_dynamic() {
                 b.set_body_type(RigidBodyType::Dynamic, true);
+                b.enable_ccd(true);
                 released.push(object);
             }
         }
@@ -789,6 +796,30 @@ impl DestructionWorld {
     pub fn structures(&self) -> impl Iterator<Item = StructureView<'_>> + '_ {
         self.structures.keys().filter_map(|id| self.structure(*id))
     }
+}
+
+/// Solves at most this many budgets in one step while a solve stays too far from balance
+/// to wear bonds (its stresses would be wrong).
+const MAX_SOLVES_PER_STEP: u32 = 4;
+
+/// One stress step, solved again from its own warm start (at most
+/// [`MAX_SOLVES_PER_STEP`] budgets in all) while its residual is above the settings'
+/// `wear_residual`: under loads that change each step (contacts in a pile of debris), a
+/// nearly loose structure would otherwise never come close enough to balance to wear,
+/// and would hold whatever hangs from it.
+fn solve_to_wear(
+    solver: &mut StressSolver,
+    loads: &[NodeLoad],
+    settings: &StressSettings,
+) -> Result<shardkit::StressStep, shardkit::StressError> {
+    let mut step = solver.step(loads)?;
+    for _ in 1..MAX_SOLVES_PER_STEP {
+        if step.solve.residual <= settings.wear_residual {
+            break;
+        }
+        step = solver.step(loads)?;
+    }
+    Ok(step)
 }
 
 /// A parent body's motion, passed to the bodies of its parts.

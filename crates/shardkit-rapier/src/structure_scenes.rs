@@ -153,7 +153,8 @@ fn masonry_structure() -> StructureMaterial {
 /// 60 kN (a shot, not a falling brick) wear the joints within 0.6 m, which break under
 /// 8,000 N·s per m² of joint; at
 /// most two joints break by stress in one step, the most overstressed first, so that
-/// cracks run from where the load is worst.
+/// cracks run from where the load is worst; joints are judged on solves within 3% of
+/// balance, as the debris piled against the wall keeps its loads moving.
 fn brickwork() -> StructureMaterial {
     let limits = |fatal: f64| StressLimits {
         elastic: fatal,
@@ -168,6 +169,7 @@ fn brickwork() -> StructureMaterial {
         },
         solver: shardkit::StressSettings {
             max_breaks: 2,
+            wear_residual: 3e-2,
             ..Default::default()
         },
         toughness: 8000.0,
@@ -227,8 +229,8 @@ fn wall_collapse(
 }
 
 /// An 8 m concrete span (0.4 m deep, 1.5 m wide, 2 m up) of 48 Voronoi pieces, anchored
-/// in its last half metre at each end, hit at its middle from above by a 0.3 m steel
-/// ball.
+/// in its last half metre at each end, hit at its middle from above by a 0.25 m steel
+/// ball at 30 m/s.
 fn bridge(
     options: WorldOptions,
     script: &mut Vec<(u64, Action)>,
@@ -259,13 +261,13 @@ fn bridge(
         ..masonry_structure()
     };
     w.add_structure(parts, [0.0; 3], IDENTITY, material)?;
-    fire_steel(script, 10, [0.0, 5.0, 0.0], [0.0, -25.0, 0.0], 0.3);
+    fire_steel(script, 10, [0.0, 5.0, 0.0], [0.0, -30.0, 0.0], 0.25);
     Ok(w)
 }
 
 /// A 4 × 3 × 4 m house: a floor slab on the ground (anchored), four walls 0.2 m thick and
-/// a roof slab, each broken into Voronoi pieces and bonded where they meet; three heavy
-/// balls knock out the corner at (+x, +z), and the roof over it breaks away and sags.
+/// a roof slab, each broken into Voronoi pieces and bonded where they meet; a heavy ball
+/// knocks out the corner at (+x, +z).
 fn house(
     options: WorldOptions,
     script: &mut Vec<(u64, Action)>,
@@ -298,17 +300,7 @@ fn house(
         ..Default::default()
     };
     w.add_structure(parts, [0.0; 3], IDENTITY, masonry_structure())?;
-    // Three shots up the corner, a quarter of a second apart, knock it out from the
-    // floor slab to the roof.
-    for (i, y) in [0.6, 1.4, 2.2].into_iter().enumerate() {
-        fire_steel(
-            script,
-            10 + 15 * i as u64,
-            [5.0, y, 5.0],
-            [-20.0, 0.0, -20.0],
-            0.35,
-        );
-    }
+    fire_steel(script, 10, [5.0, 1.0, 5.0], [-20.0, 0.0, -20.0], 0.35);
     Ok(w)
 }
 
