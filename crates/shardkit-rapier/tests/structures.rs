@@ -56,6 +56,30 @@ fn node_positions(w: &DestructionWorld, id: StructureId) -> Vec<[f32; 3]> {
         .collect()
 }
 
+/// Runs the structure scene `name` (seed 1) for `steps` steps; returns each fragment's
+/// centroid before and after (NaN for one whose body is gone) and whether its island is
+/// fixed at the end.
+fn run_structure_scene(name: &str, steps: u64) -> (Vec<[f32; 3]>, Vec<[f32; 3]>, Vec<bool>) {
+    let mut s = scene(name, 1).unwrap();
+    let id = s.world.structures().next().unwrap().id;
+    let start = node_positions(&s.world, id);
+    for _ in 0..steps {
+        s.step();
+    }
+    let end = node_positions(&s.world, id);
+    let st = s.world.structure(id).unwrap();
+    let graph = st.solver.graph();
+    let fixed = (0..st.fragments.len())
+        .map(|node| {
+            st.islands
+                .get(&graph.island_of(node as u32))
+                .and_then(|o| s.world.object(*o))
+                .is_some_and(|o| s.world.physics().bodies[o.body].is_fixed())
+        })
+        .collect();
+    (start, end, fixed)
+}
+
 fn distance(a: [f32; 3], b: [f32; 3]) -> f32 {
     (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f32>().sqrt()
 }
@@ -430,13 +454,7 @@ fn a_prefractured_structure_comes_back_from_a_glb_with_its_bonds() {
 /// of their bricks within 5 cm).
 #[test]
 fn wall_collapse_the_part_above_falls_and_the_sides_stand() {
-    let mut s = scene("wall-collapse", 1).unwrap();
-    let id = s.world.structures().next().unwrap().id;
-    let start = node_positions(&s.world, id);
-    for _ in 0..300 {
-        s.step();
-    }
-    let end = node_positions(&s.world, id);
+    let (start, end, _) = run_structure_scene("wall-collapse", 300);
     let (mut shot, mut out, mut above, mut fell, mut side, mut standing) = (0, 0, 0, 0, 0, 0);
     for (p, q) in start.iter().zip(&end) {
         let moved = distance(*p, *q);
@@ -569,21 +587,7 @@ fn a_soft_hit_leaves_a_waiting_structure_whole() {
 /// anchored at its end, hangs on as a cantilever (the concrete carries its weight).
 #[test]
 fn bridge_loses_its_middle_and_its_halves_hang_on() {
-    let mut s = scene("bridge", 1).unwrap();
-    let id = s.world.structures().next().unwrap().id;
-    let start = node_positions(&s.world, id);
-    for _ in 0..300 {
-        s.step();
-    }
-    let end = node_positions(&s.world, id);
-    let st = s.world.structure(id).unwrap();
-    let graph = st.solver.graph();
-    let fixed = |node: usize| {
-        st.islands
-            .get(&graph.island_of(node as u32))
-            .and_then(|o| s.world.object(*o))
-            .is_some_and(|o| s.world.physics().bodies[o.body].is_fixed())
-    };
+    let (start, end, fixed) = run_structure_scene("bridge", 300);
     let (mut middle, mut fell, mut ends, mut hanging) = (0, 0, 0, 0);
     for (node, (p, q)) in start.iter().zip(&end).enumerate() {
         if p[0].abs() < 0.5 {
@@ -591,7 +595,7 @@ fn bridge_loses_its_middle_and_its_halves_hang_on() {
             fell += usize::from(p[1] - q[1] > 1.0);
         } else if p[0].abs() > 2.5 {
             ends += 1;
-            hanging += usize::from(fixed(node));
+            hanging += usize::from(fixed[node]);
         }
     }
     assert!(

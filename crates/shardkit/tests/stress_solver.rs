@@ -107,6 +107,20 @@ fn unbreakable() -> StressMaterial {
     }
 }
 
+/// A material whose every bond breaks past 1 Pa.
+fn weak() -> StressMaterial {
+    let weak = StressLimits {
+        elastic: 1.0,
+        fatal: 1.0,
+    };
+    StressMaterial {
+        compression: weak,
+        tension: weak,
+        shear: weak,
+        friction: 0.0,
+    }
+}
+
 fn settings(max_iterations: u32) -> StressSettings {
     StressSettings {
         max_iterations,
@@ -790,16 +804,7 @@ fn a_break_limit_breaks_the_most_overstressed_bond_first() {
     // with nothing left to break.
     let (graph, nodes) = cantilever(4, 1.0);
     let loads = gravity(&nodes);
-    let weak = StressLimits {
-        elastic: 1.0,
-        fatal: 1.0,
-    };
-    let material = StressMaterial {
-        compression: weak,
-        tension: weak,
-        shear: weak,
-        friction: 0.0,
-    };
+    let material = weak();
     let limited = StressSettings {
         max_breaks: 1,
         ..settings(200)
@@ -852,16 +857,7 @@ fn small_wall_converges_in_one_budget_through_the_coarse_space() {
 fn an_unconverged_solve_wears_nothing() {
     let (graph, nodes) = wall(10, 8);
     let loads = gravity(&nodes);
-    let weak = StressLimits {
-        elastic: 1.0,
-        fatal: 1.0,
-    };
-    let material = StressMaterial {
-        compression: weak,
-        tension: weak,
-        shear: weak,
-        friction: 0.0,
-    };
+    let material = weak();
     let strict = StressSettings {
         max_iterations: 1,
         tolerance: 0.0,
