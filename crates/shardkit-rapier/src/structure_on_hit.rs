@@ -106,7 +106,8 @@ impl DestructionWorld {
 
     /// Turns each waiting structure that `hits` struck hard enough into a structure, and
     /// points those hits at the piece nearest their point, so that they count as impacts
-    /// on it. A solid that its method cannot break stays whole.
+    /// on it. A solid that its method cannot break, or whose pieces cannot make a
+    /// structure, stays whole and no longer waits.
     pub(crate) fn wake_struck_structures(&mut self, hits: &mut [Hit]) {
         if self.latent.is_empty() {
             return;
@@ -146,12 +147,14 @@ impl DestructionWorld {
         let body = &self.physics.bodies[o.body];
         let (pose, fixed) = (*body.position(), !body.is_dynamic());
         let (linvel, angvel, com) = (body.linvel(), body.angvel(), body.center_of_mass());
-        let pieces = fracture(&whole.solid, &latent.method).ok()?;
-        if pieces.len() < 2 {
-            return None;
-        }
-        self.latent.remove(&object);
-        self.remove_object(object);
+        let pieces = match fracture(&whole.solid, &latent.method) {
+            Ok(pieces) if pieces.len() >= 2 => pieces,
+            // A solid its method cannot break stays whole, and no longer waits.
+            _ => {
+                self.latent.remove(&object);
+                return None;
+            }
+        };
         let parts = StructureParts {
             fragments: pieces.into_iter().map(|f| f.solid).collect(),
             bonds: None,
@@ -160,16 +163,24 @@ impl DestructionWorld {
         };
         let t = pose.translation.to_array();
         let r = pose.rotation.to_array();
-        let id = self.add_structure(parts, t, r, latent.material).ok()?;
+        // The structure first, so that the object stays whole if it cannot be built
+        // (a piece too thin for a hull, say).
+        let Ok(id) = self.add_structure(parts, t, r, latent.material) else {
+            self.latent.remove(&object);
+            return None;
+        };
+        self.latent.remove(&object);
+        self.remove_object(object);
         if !fixed {
-            // Its islands move on as the body moved.
+            // Its islands move on as the body moved (their centres of mass from their
+            // own frames: a body made this step has no world centre yet).
             let objects: Vec<ObjectId> = self.structures[&id].objects.values().copied().collect();
             for part in objects {
-                let handle = self.objects[&part].body;
-                let b = &mut self.physics.bodies[handle];
+                let o = &self.objects[&part];
+                let c = pose.transform_point(o.local_com);
+                let b = &mut self.physics.bodies[o.body];
                 if b.is_dynamic() {
-                    let v = linvel + angvel.cross(b.center_of_mass() - com);
-                    b.set_linvel(v, true);
+                    b.set_linvel(linvel + angvel.cross(c - com), true);
                     b.set_angvel(angvel, true);
                 }
             }

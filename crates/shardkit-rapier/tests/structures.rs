@@ -604,3 +604,40 @@ fn bridge_loses_its_middle_and_its_halves_hang_on() {
     );
     assert_eq!(hanging, ends, "the halves' outer parts hang on");
 }
+
+/// A waiting structure whose method gives no pieces (its only site lies outside it)
+/// stays whole at a hard hit, and waits no longer: a second hit leaves it whole too.
+#[test]
+fn a_waiting_structure_that_cannot_break_stays_whole() {
+    let mut w = world();
+    let parts = StructureOnHit {
+        solid: Solid::new(
+            builtin::cube(1.0)
+                .map_positions(|p| [p[0], p[1] + 0.5, p[2]])
+                .unwrap(),
+        )
+        .unwrap(),
+        method: shardkit::Method::Voronoi(shardkit::VoronoiOptions {
+            sites: shardkit::Sites::Given(vec![[50.0, 50.0, 50.0]]),
+            ..Default::default()
+        }),
+        anchors: Vec::new(),
+        anchor_to_statics: true,
+    };
+    let material = StructureMaterial {
+        impact_strength: 1000.0,
+        ..Default::default()
+    };
+    let object = w
+        .add_structure_on_hit(parts, [0.0; 3], IDENTITY, material)
+        .unwrap();
+    for shot in 0..2 {
+        w.spawn_projectile([0.0, 0.5, 3.0], [0.0, 0.0, -30.0], 0.15, 7800.0)
+            .unwrap();
+        for _ in 0..40 {
+            w.step();
+        }
+        assert!(w.object(object).is_some(), "shot {shot}: the cube is whole");
+        assert!(w.structures().next().is_none());
+    }
+}
