@@ -236,6 +236,85 @@ export interface Placement extends SolidOptions {
   materials?: Pick<WorldMaterials, 'outside' | 'inside'>;
 }
 
+/** A bond stress limit, in pascals: wear starts past `elastic`, and the bond breaks at `fatal`. */
+export interface StressLimits {
+  elastic?: number;
+  fatal?: number;
+}
+
+/** What a structure is made of and how its bonds break (shardkit-rapier's StructureMaterial; defaults: concrete). */
+export interface StructureMaterialOptions {
+  /** Mass per unit volume (default 2400). */
+  density?: number;
+  /** Default 15e6 / 30e6. */
+  compression?: StressLimits;
+  /** Default 1.5e6 / 3e6. */
+  tension?: StressLimits;
+  /** Default 2e6 / 4e6. */
+  shear?: StressLimits;
+  /** Coulomb friction of the joints: compression across a bond raises its shear limits by this times it (default 0). */
+  bondFriction?: number;
+  /** The stress solver's budget. */
+  solver?: {
+    /** Conjugate-gradient iterations per step, at most (default 25). */
+    maxIterations?: number;
+    /** A solve stops below this share of the loads left unbalanced (default 1e-6). */
+    tolerance?: number;
+    /** Whether a bond's share of the load grows with its area (default true). */
+    areaWeighted?: boolean;
+    /** Bonds broken by stress per step, at most (default 0: no limit). */
+    maxBreaks?: number;
+    /** Bonds wear only on a solve at most this far from balance (default 1e-2). */
+    wearResidual?: number;
+  };
+  /** One hull per fragment (default), or a convex decomposition. */
+  collider?: 'hull' | 'decomposition';
+  /** Hull points (4 to 1024; default 32). */
+  hullPoints?: number;
+  friction?: number;
+  restitution?: number;
+  /** Contact force from which a contact is an impact that wears the bonds near it (default 1e4). */
+  impactStrength?: number;
+  /** Impulse per m² of bond area that breaks the bonds at an impact (default 1000). */
+  toughness?: number;
+  /** Impacts wear the bonds within this distance (default 0.5). */
+  impactRadius?: number;
+}
+
+/** A volume that holds the fragments reaching into it: everything below a plane (the side its normal points away from), or a box. */
+export type StructureAnchor =
+  | { below: { point: Point3Like; normal: Point3Like } }
+  | { box: { min: Point3Like; max: Point3Like } };
+
+/** A bond given with fragments made ahead of time (as `shardkit fracture --bonds` writes them, by fragment index). */
+export interface StructureBond {
+  pieces: [number, number | 'world'];
+  area: number;
+  centroid: Point3Like;
+  /** Unit normal, from the first piece towards the second. */
+  normal: Point3Like;
+}
+
+/** Options of `World.addStructure` and `World.addStructureOnHit`. */
+export interface StructureOptions extends SolidOptions {
+  position?: Point3Like;
+  rotation?: RotationLike;
+  quaternion?: RotationLike;
+  material?: StructureMaterialOptions;
+  /** Anchor volumes, in the structure's frame. */
+  anchors?: StructureAnchor[];
+  /** Whether the static boxes it touches hold it (default true). */
+  anchorToStatics?: boolean;
+  /** The group material of the fragments' inside faces (default: each geometry's largest). */
+  insideMaterialIndex?: number;
+  /** `addStructure`: the bonds (default: found where the fragments' inside faces meet). */
+  bonds?: StructureBond[];
+  /** `addStructureOnHit`: how it breaks at its first hit (`fracture()`'s options). */
+  fracture?: RawFractureOptions;
+  /** `addStructureOnHit`: the whole object's own materials. */
+  materials?: Pick<WorldMaterials, 'outside' | 'inside'>;
+}
+
 /** One fracture of a step. */
 export interface FractureEvent {
   /** The id of what broke (now removed). */
@@ -343,6 +422,10 @@ export class World {
   addDamageable(models: (BufferGeometry | MeshArrays)[], options?: Placement & { health?: number; thresholds?: ArrayLike<number> }): number;
   /** Swaps to fragments made ahead of time (in its frame) when it breaks. */
   addPrefractured(whole: BufferGeometry | MeshArrays, fragments: (BufferGeometry | MeshArrays)[], options?: Placement): number;
+  /** A structure: fragments held by bonds that break under load. Returns the structure's id (its islands are objects of kind 'structure'). */
+  addStructure(fragments: (BufferGeometry | MeshArrays)[], options?: Omit<StructureOptions, 'fracture' | 'materials'>): number;
+  /** One object that becomes a structure at its first hard hit. Returns its object id. */
+  addStructureOnHit(geometry: BufferGeometry | MeshArrays, options?: Omit<StructureOptions, 'bonds' | 'insideMaterialIndex'>): number;
   spawnProjectile(options: { origin: Point3Like; velocity: Point3Like; radius?: number; density?: number }): number;
   breakAt(id: number, point: Point3Like, impulse?: Point3Like): void;
   hit(id: number, point: Point3Like, impulse: Point3Like, force: number): void;
@@ -354,6 +437,8 @@ export class World {
   idOf(object: Object3D): number | undefined;
   ids(): number[];
   info(id: number): ObjectInfo;
+  /** The structures' bonds that hold, as line segments (six numbers each: one end, then the other; world frame). */
+  bondSegments(): Float32Array;
   /** 16 hex digits. */
   stateHash(): string;
   step(): StepReport;

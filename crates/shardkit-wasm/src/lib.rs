@@ -21,6 +21,7 @@ mod error;
 mod input;
 mod options;
 mod packed;
+mod structure_options;
 mod value;
 mod world;
 mod world_options;

@@ -10,12 +10,16 @@
 
 use crate::bindings::{JsSolid, PackedMeshes};
 use crate::error::BindError;
+use crate::options::check_keys;
 use crate::packed::Packed;
+use crate::structure_options as structure;
 use crate::value::{self, Value};
 use crate::world_options::{self as opts, MAX_COORDINATE, MAX_FORCE};
 use crate::world_report::{flat_events, DecalMeshes, ObjectInfo, StepReport};
 use shardkit::Solid;
-use shardkit_rapier::{DamageStates, DestructionWorld, ObjectId, Scene, SCENE_NAMES};
+use shardkit_rapier::{
+    DamageStates, DestructionWorld, ObjectId, Scene, StructureOnHit, StructureParts, SCENE_NAMES,
+};
 use wasm_bindgen::prelude::*;
 
 enum Inner {
@@ -171,6 +175,78 @@ impl World {
         Ok(id.0 as f64)
     }
 
+    /// [`World::add_structure`] with the options as a [`Value`]: `{ material, anchors,
+    /// anchorToStatics, bonds }` (`structure_options`'s; `anchorToStatics` is true
+    /// unless `false`).
+    ///
+    /// # Errors
+    /// See [`World::add_structure`].
+    pub fn add_structure_value(
+        &mut self,
+        fragments: Vec<JsSolid>,
+        position: &[f32],
+        rotation: &[f32],
+        options: &Value,
+    ) -> Result<f64, BindError> {
+        let (t, r) = (
+            opts::point(position, "position")?,
+            opts::quaternion(rotation, "rotation")?,
+        );
+        let options = opts::object_or_null(options, "options")?;
+        check_keys(options, STRUCTURE_KEYS, "")?;
+        let fragments: Vec<Solid> = fragments.into_iter().map(JsSolid::into_solid).collect();
+        for (i, s) in fragments.iter().enumerate() {
+            opts::check_extent(s.mesh(), &format!("fragment {i}"))?;
+        }
+        let parts = StructureParts {
+            bonds: structure::bonds(options.get("bonds"), fragments.len())?,
+            fragments,
+            anchors: structure::anchors(options.get("anchors"))?,
+            anchor_to_statics: anchor_to_statics(options)?,
+        };
+        let material =
+            structure::structure_material(options.get("material").unwrap_or(&Value::Null))?;
+        Ok(self.world_mut().add_structure(parts, t, r, material)?.0 as f64)
+    }
+
+    /// [`World::add_structure_on_hit`] with the options as a [`Value`]: `{ material,
+    /// anchors, anchorToStatics, fracture }`, `fracture` being `fracture()`'s options.
+    ///
+    /// # Errors
+    /// See [`World::add_structure_on_hit`].
+    pub fn add_structure_on_hit_value(
+        &mut self,
+        solid: &JsSolid,
+        position: &[f32],
+        rotation: &[f32],
+        options: &Value,
+    ) -> Result<f64, BindError> {
+        let (t, r) = (
+            opts::point(position, "position")?,
+            opts::quaternion(rotation, "rotation")?,
+        );
+        let options = opts::object_or_null(options, "options")?;
+        check_keys(options, STRUCTURE_ON_HIT_KEYS, "")?;
+        let solid = solid.solid().clone();
+        opts::check_extent(solid.mesh(), "the mesh")?;
+        let method = crate::options::method(
+            options.get("fracture").unwrap_or(&Value::Null),
+            solid.mesh(),
+        )?;
+        let parts = StructureOnHit {
+            solid,
+            method,
+            anchors: structure::anchors(options.get("anchors"))?,
+            anchor_to_statics: anchor_to_statics(options)?,
+        };
+        let material =
+            structure::structure_material(options.get("material").unwrap_or(&Value::Null))?;
+        Ok(self
+            .world_mut()
+            .add_structure_on_hit(parts, t, r, material)?
+            .0 as f64)
+    }
+
     /// [`World::add_decal`] with the style as a [`Value`] (`Null`: the material's).
     ///
     /// # Errors
@@ -190,6 +266,22 @@ impl World {
             s => Some(opts::decal_style(s, "style")?),
         };
         Ok(self.world_mut().add_decal(id, p, n, style)?)
+    }
+}
+
+const STRUCTURE_KEYS: &[&str] = &["material", "anchors", "anchorToStatics", "bonds"];
+const STRUCTURE_ON_HIT_KEYS: &[&str] = &["material", "anchors", "anchorToStatics", "fracture"];
+
+/// `anchorToStatics`: true unless given as `false`.
+fn anchor_to_statics(options: &Value) -> Result<bool, BindError> {
+    match options.get("anchorToStatics") {
+        None => Ok(true),
+        Some(Value::Bool(b)) => Ok(*b),
+        Some(other) => Err(crate::options::wrong_type(
+            "anchorToStatics",
+            "a boolean",
+            other,
+        )),
     }
 }
 
@@ -302,6 +394,40 @@ impl World {
     ) -> Result<f64, BindError> {
         let material = value::from_js(material)?;
         self.add_prefractured_value(whole, fragments, position, rotation, motion, &material)
+    }
+
+    /// Adds a structure: `fragments` (closed solids in its frame that touch along shared
+    /// cap faces, as a fracture makes them; moved into the world) at `position` and
+    /// `rotation` (x, y, z, w), held by their bonds, with `options` `{ material, anchors,
+    /// anchorToStatics, bonds }` (see the npm package's `StructureOptions`). Each island
+    /// of bonded fragments is one object, fixed while it is anchored. Returns the
+    /// structure's id (not an object id).
+    #[wasm_bindgen(js_name = addStructure)]
+    pub fn add_structure(
+        &mut self,
+        fragments: Vec<JsSolid>,
+        position: &[f32],
+        rotation: &[f32],
+        options: &JsValue,
+    ) -> Result<f64, BindError> {
+        let options = value::from_js(options)?;
+        self.add_structure_value(fragments, position, rotation, &options)
+    }
+
+    /// Adds `solid` at `position` and `rotation` as one object that becomes a structure
+    /// at its first hit of at least its material's `impactStrength`, broken by
+    /// `options.fracture` (`fracture()`'s options). `options`: `{ material, anchors,
+    /// anchorToStatics, fracture }`. Returns the object's id.
+    #[wasm_bindgen(js_name = addStructureOnHit)]
+    pub fn add_structure_on_hit(
+        &mut self,
+        solid: &JsSolid,
+        position: &[f32],
+        rotation: &[f32],
+        options: &JsValue,
+    ) -> Result<f64, BindError> {
+        let options = value::from_js(options)?;
+        self.add_structure_on_hit_value(solid, position, rotation, &options)
     }
 
     /// Fires a ball (continuous collision detection) from `origin` at `velocity`.

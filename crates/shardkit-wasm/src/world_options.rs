@@ -64,7 +64,7 @@ const GLASS_KEYS: &[&str] = &["rays", "rings", "growth", "jitter", "seed"];
 const DECAL_KEYS: &[&str] = &["size", "depth", "maxPerObject"];
 
 /// A number option `key` of `map` in `lo..=hi`, or `None` where absent.
-fn ranged(map: &Value, key: &str, lo: f64, hi: f64) -> Result<Option<f64>, BindError> {
+pub(crate) fn ranged(map: &Value, key: &str, lo: f64, hi: f64) -> Result<Option<f64>, BindError> {
     let Some(v) = map.get(key) else {
         return Ok(None);
     };
@@ -79,7 +79,7 @@ fn ranged(map: &Value, key: &str, lo: f64, hi: f64) -> Result<Option<f64>, BindE
 }
 
 /// Like [`ranged`], but `lo` itself is excluded.
-fn above(map: &Value, key: &str, lo: f64, hi: f64) -> Result<Option<f64>, BindError> {
+pub(crate) fn above(map: &Value, key: &str, lo: f64, hi: f64) -> Result<Option<f64>, BindError> {
     match ranged(map, key, lo, hi)? {
         Some(x) if x == lo => Err(BindError::options(format!(
             "{key} must be more than {lo} and at most {hi}, got {x}"
@@ -108,7 +108,7 @@ fn optional_seconds(
     }
 }
 
-fn object_or_null<'a>(v: &'a Value, what: &str) -> Result<&'a Value, BindError> {
+pub(crate) fn object_or_null<'a>(v: &'a Value, what: &str) -> Result<&'a Value, BindError> {
     match v {
         Value::Null | Value::Map(_) => Ok(v),
         other => Err(BindError::options(format!(
@@ -473,29 +473,7 @@ pub fn material(v: &Value, prefractured: Option<Vec<Fragment>>) -> Result<Materi
         min_volume: ranged(v, "minVolume", 0.0, f64::MAX)?.unwrap_or(m.policy.min_volume),
         min_size: ranged(v, "minSize", 0.0, MAX_COORDINATE)?.unwrap_or(m.policy.min_size),
     };
-    let hull_points = integer(v, "hullPoints", 4, 1024)?;
-    m.collider = match v.get("collider") {
-        None => ColliderKind::Hull {
-            max_points: hull_points.unwrap_or(64) as usize,
-        },
-        Some(Value::String(s)) if s == "hull" => ColliderKind::Hull {
-            max_points: hull_points.unwrap_or(64) as usize,
-        },
-        Some(Value::String(s)) if s == "decomposition" => {
-            if hull_points.is_some() {
-                return Err(BindError::options(
-                    "hullPoints applies to collider \"hull\" only",
-                ));
-            }
-            ColliderKind::Decomposition(DecompositionOptions::default())
-        }
-        Some(other) => {
-            return Err(BindError::options(format!(
-                "collider must be \"hull\" or \"decomposition\", got {}",
-                describe(other)
-            )))
-        }
-    };
+    m.collider = collider(v, 64)?;
     if let Some(x) = ranged(v, "impulseTransfer", 0.0, 10.0)? {
         m.impulse_transfer = x as f32;
     }
@@ -513,6 +491,31 @@ pub fn material(v: &Value, prefractured: Option<Vec<Fragment>>) -> Result<Materi
         Some(d) => Some(decal_style(d, "decals")?),
     };
     Ok(m)
+}
+
+/// The options `collider` (`'hull'`, the default, or `'decomposition'`) and `hullPoints`
+/// (4 to 1024, hulls only; default `default_points`) of `v`.
+pub(crate) fn collider(v: &Value, default_points: usize) -> Result<ColliderKind, BindError> {
+    let hull_points = integer(v, "hullPoints", 4, 1024)?;
+    let hull = || ColliderKind::Hull {
+        max_points: hull_points.map_or(default_points, |n| n as usize),
+    };
+    match v.get("collider") {
+        None => Ok(hull()),
+        Some(Value::String(s)) if s == "hull" => Ok(hull()),
+        Some(Value::String(s)) if s == "decomposition" => {
+            if hull_points.is_some() {
+                return Err(BindError::options(
+                    "hullPoints applies to collider \"hull\" only",
+                ));
+            }
+            Ok(ColliderKind::Decomposition(DecompositionOptions::default()))
+        }
+        Some(other) => Err(BindError::options(format!(
+            "collider must be \"hull\" or \"decomposition\", got {}",
+            describe(other)
+        ))),
+    }
 }
 
 /// `{ x, y, z }`, three booleans, at least one true.

@@ -13,7 +13,7 @@ import {
   Quaternion,
 } from 'three';
 import { floats, meshArrays, unpack } from './arrays.js';
-import { ShardkitError, toShardkitError } from './errors.js';
+import { INSIDE_MATERIAL, ShardkitError, toShardkitError } from './errors.js';
 import { geometryToArrays, packedToGeometries } from './geometry.js';
 import { plainOptions } from './options.js';
 
@@ -67,13 +67,49 @@ function idOf(id) {
   return number(id, 'the object id');
 }
 
+const STRUCTURE_PLACEMENT_KEYS = ['position', 'rotation', 'quaternion', 'materials', 'weld', 'insideMaterialIndex'];
+
+/**
+ * The structure options that go to wasm (`material`, `anchors`, `anchorToStatics` and
+ * `extra`), as plain data; a key of neither kind is refused.
+ */
+function structureOptions(options, name, extra) {
+  const o = options ?? {};
+  const known = ['material', 'anchors', 'anchorToStatics', ...extra];
+  const out = {};
+  for (const [k, v] of Object.entries(o)) {
+    if (known.includes(k)) out[k] = v;
+    else if (!STRUCTURE_PLACEMENT_KEYS.includes(k)) {
+      throw optionsError(`unknown ${name} option "${k}" (known: ${[...STRUCTURE_PLACEMENT_KEYS, ...known].join(', ')})`);
+    }
+  }
+  return plainOptions(out, `${name} options`);
+}
+
+/** The group material of a fragment's inside faces: `given`, or its largest group's. */
+function insideIndexOfFragment(fragment, given) {
+  if (given !== undefined) {
+    if (!Number.isInteger(given) || given < 0) throw optionsError(`insideMaterialIndex must be an integer of 0 or more, got ${given}`);
+    return given;
+  }
+  if (!fragment?.isBufferGeometry || !fragment.groups.length) return undefined;
+  return Math.max(...fragment.groups.map((g) => g.materialIndex ?? 0));
+}
+
 /**
  * A wasm Solid from a BufferGeometry or MeshArrays, welded as `weld` says (undefined: the
  * default) and checked: throws MeshError, OptionsError or InvariantError.
  */
-function wasmSolid(mesh, name, weld) {
+function wasmSolid(mesh, name, weld, insideIndex) {
   if (mesh === null || typeof mesh !== 'object') throw new ShardkitError('MeshError', `${name} must be a BufferGeometry or MeshArrays`);
-  const a = meshArrays(mesh.isBufferGeometry ? geometryToArrays(mesh) : mesh);
+  const a = meshArrays(mesh.isBufferGeometry ? geometryToArrays(mesh, { copy: insideIndex !== undefined }) : mesh);
+  if (insideIndex !== undefined && a.materials) {
+    // The group of a fragment's inside faces back to the core's inside material, so that
+    // the world finds bonds where two fragments' inside faces meet.
+    const m = Uint32Array.from(a.materials);
+    for (let i = 0; i < m.length; i++) if (m[i] === insideIndex) m[i] = INSIDE_MATERIAL;
+    a.materials = m;
+  }
   const options = weld === undefined ? undefined : plainOptions({ weld }, 'the placement');
   return call(() => new wasm.Solid(a.positions, a.normals, a.uvs, a.indices, a.materials, options));
 }
@@ -332,6 +368,53 @@ export class World {
     } catch (e) {
       if (parts.length < fragments.length) for (const s of parts) s.free();
       throw e;
+    } finally {
+      solid.free();
+    }
+  }
+
+  /**
+   * Adds a structure: `fragments` (geometries in its frame that touch along shared inside
+   * faces, as `fracture` makes them) held together by bonds where their inside faces
+   * (the group `insideMaterialIndex`; default: each geometry's largest group material)
+   * meet, or by the `bonds` given. Options: `position`, `rotation`, `material`
+   * (StructureMaterialOptions), `anchors` (volumes in its frame that hold the fragments
+   * reaching into them), `anchorToStatics` (default true: static boxes it touches hold
+   * it), `weld`. Each island of bonded fragments is one object of kind 'structure',
+   * fixed while anchored; islands split as bonds break under load or impacts. Returns the
+   * structure's id (not an object id).
+   */
+  addStructure(fragments, options = {}) {
+    if (!Array.isArray(fragments) || fragments.length === 0) throw optionsError('fragments must be a non-empty array of geometries');
+    const [p, q] = this.#placement(options, 'addStructure');
+    const rest = structureOptions(options, 'addStructure', ['bonds']);
+    const solids = [];
+    try {
+      for (const [i, f] of fragments.entries()) {
+        solids.push(wasmSolid(f, `fragments[${i}]`, options.weld, insideIndexOfFragment(f, options.insideMaterialIndex)));
+      }
+    } catch (e) {
+      for (const s of solids) s.free();
+      throw e;
+    }
+    // The solids move into the world (freed by it, even when the call throws).
+    const id = call(() => this.#inner().addStructure(solids, p, q, rest));
+    this.#sync();
+    return id;
+  }
+
+  /**
+   * Adds `geometry` as one object (kind 'structure') that becomes a structure at its first
+   * hit of at least `material.impactStrength`: broken then by `fracture` (`fracture()`'s
+   * options), its fragments bonded where they meet. Options as `addStructure`'s, with
+   * `fracture` instead of `bonds`. Returns the object's id.
+   */
+  addStructureOnHit(geometry, options = {}) {
+    const [p, q] = this.#placement(options, 'addStructureOnHit');
+    const rest = structureOptions(options, 'addStructureOnHit', ['fracture']);
+    const solid = wasmSolid(geometry, 'the geometry', options.weld);
+    try {
+      return this.#added(call(() => this.#inner().addStructureOnHit(solid, p, q, rest)), options.materials);
     } finally {
       solid.free();
     }

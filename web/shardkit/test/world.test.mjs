@@ -1,7 +1,8 @@
 // The world layer in Node: named scenes stepped with finite poses, fragments as Object3Ds
 // after an impact, Object3Ds following the pose buffer (also after wasm memory grows),
-// determinism, damage states, pre-fractured swaps and decals, and bad input throwing the
-// Rust message with the world still working after it.
+// determinism, damage states, pre-fractured swaps, decals, structures (addStructure,
+// addStructureOnHit), and bad input throwing the Rust message with the world still
+// working after it.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { Quaternion, Vector3 } from 'three';
@@ -189,6 +190,97 @@ test('a pre-fractured object swaps to the given fragments', async () => {
   world.dispose();
 });
 
+/** A 2 × 1 × 0.25 slab broken into `pieces` planar pieces, as geometries. */
+function slabPieces(pieces) {
+  const slab = builtin('cube');
+  slab.scale(2, 1, 0.25);
+  return fracture(slab, { fractureMethod: 'planar', fragmentCount: pieces, seed: 3 });
+}
+
+test('addStructure: fragments bonded where their inside faces meet stand on the floor, and a hard shot breaks bonds', async () => {
+  const world = await World.create();
+  world.addStaticBox({ center: [0, -0.5, 0], halfExtents: [5, 0.5, 5] });
+  const pieces = slabPieces(12);
+  const added = [];
+  world.on('added', (e) => added.push(e));
+  const id = world.addStructure(pieces, { position: [0, 0.5, 0] });
+  assert.ok(Number.isInteger(id) && id >= 1);
+  assert.ok(added.length >= 1 && added.every((e) => e.kind === 'structure'), 'its islands are structure objects');
+  let r = world.step();
+  assert.ok(r.bonds > pieces.length - 1, `${r.bonds} bonds hold`);
+  assert.equal(r.bondsBroken, 0);
+  assert.equal(world.bondSegments().length, 6 * r.bonds);
+  const heights = () => world.ids().filter((o) => world.info(o).kind === 'structure').map((o) => world.info(o).position[1]);
+  const before = heights();
+  for (let i = 0; i < 60; i++) r = world.step();
+  assert.equal(r.bondsBroken, 0, 'it stands under its own weight');
+  const after = heights();
+  for (let i = 0; i < before.length; i++) assert.ok(Math.abs(after[i] - before[i]) < 1e-3, `no creep: ${before[i]} to ${after[i]}`);
+  world.spawnProjectile({ origin: [0, 0.4, 3], velocity: [0, 0, -60], radius: 0.2 });
+  let broken = 0;
+  for (let i = 0; i < 120; i++) broken = world.step().bondsBroken;
+  assert.ok(broken > 0, 'the shot broke bonds');
+  assertFinite(world);
+  assertPosesMatch(world);
+  world.dispose();
+});
+
+test('addStructure: no bond between fragments that do not touch; anchors hold a part in the air', async () => {
+  const world = await World.create({ gravity: [0, -9.81, 0] });
+  const [a, b] = [builtin('cube'), builtin('cube')];
+  b.translate(3, 0, 0);
+  world.addStructure([a, b], { position: [0, 5, 0], anchors: [{ box: { min: [-1, -1, -1], max: [1, 1, 1] } }] });
+  const r = world.step();
+  assert.equal(r.bonds, 1, 'one anchor bond, no bond between the cubes');
+  for (let i = 0; i < 30; i++) world.step();
+  const ys = world.ids().map((o) => world.info(o).position[1]).sort((x, y) => x - y);
+  assert.equal(ys.length, 2);
+  assert.ok(ys[0] < 4.5, `the free cube falls: ${ys[0]}`);
+  assert.ok(Math.abs(ys[1] - 5) < 1e-6, `the anchored cube stays: ${ys[1]}`);
+  world.dispose();
+});
+
+test('addStructureOnHit: one object until a hard hit, then bonded fragments', async () => {
+  const world = await World.create();
+  world.addStaticBox({ center: [0, -0.5, 0], halfExtents: [5, 0.5, 5] });
+  const wall = builtin('cube');
+  wall.scale(2, 1, 0.25);
+  const id = world.addStructureOnHit(wall, {
+    position: [0, 0.5, 0],
+    fracture: { fractureMethod: 'voronoi', fragmentCount: 20, seed: 2 },
+    material: { impactStrength: 1e3 },
+  });
+  assert.equal(world.info(id).kind, 'structure');
+  for (let i = 0; i < 10; i++) assert.equal(world.step().bonds, 0, 'whole: no bonds yet');
+  assert.equal(world.objectCount, 2);
+  world.spawnProjectile({ origin: [0, 0.5, 3], velocity: [0, 0, -40], radius: 0.15 });
+  let r;
+  for (let i = 0; i < 30; i++) r = world.step();
+  assert.ok(world.get(id) === undefined, 'the whole object is gone');
+  assert.ok(r.bonds + r.bondsBroken > 20, `bonds: ${r.bonds} hold, ${r.bondsBroken} broken`);
+  assertFinite(world);
+  world.dispose();
+});
+
+test('structure options are checked and named', async () => {
+  const world = await World.create();
+  const pieces = slabPieces(4);
+  const cube = builtin('cube');
+  throwsShardkit(() => world.addStructure([], {}), 'OptionsError', 'fragments must be a non-empty array of geometries');
+  throwsShardkit(() => world.addStructure(pieces, { motion: 'fixed' }), 'OptionsError', /^unknown addStructure option "motion"/);
+  throwsShardkit(() => world.addStructure(pieces, { material: { densty: 1 } }), 'OptionsError', /^unknown option "densty"/);
+  throwsShardkit(() => world.addStructure(pieces, { material: { tension: { elastic: 5, fatal: 4 } } }), 'OptionsError', /tension.fatal/);
+  throwsShardkit(() => world.addStructure(pieces, { anchors: [{ below: { point: [0, 0, 0], normal: [0, 0, 0] } }] }), 'OptionsError', /^anchors\[0\].below/);
+  throwsShardkit(() => world.addStructure(pieces, { bonds: [{ pieces: [0, 9], area: 1, centroid: [0, 0, 0], normal: [1, 0, 0] }] }), 'OptionsError', /^bonds\[0\].pieces\[1\]/);
+  throwsShardkit(() => world.addStructure(pieces, { bonds: [{ pieces: [0, 1], area: -1, centroid: [0, 0, 0], normal: [1, 0, 0] }] }), 'OptionsError', /^the structure's bonds: bond 0 has a non-positive/);
+  throwsShardkit(() => world.addStructureOnHit(cube, { fracture: { fractureMethod: 'shatter' } }), 'OptionsError', /shatter/);
+  throwsShardkit(() => world.addStructureOnHit(cube, { bonds: [] }), 'OptionsError', /^unknown addStructureOnHit option "bonds"/);
+  // Still working.
+  world.addStructure(pieces, { anchors: [{ below: { point: [0, -0.4, 0], normal: [0, 1, 0] } }] });
+  assert.ok(world.step().bonds > 3);
+  world.dispose();
+});
+
 test('decals appear on the object where they are placed', async () => {
   const world = await World.create();
   const wall = world.add(builtin('cube'), { position: [0, 1, 0], motion: 'fixed', material: { strength: 1e6, decals: { size: 0.3, maxPerObject: 2 } } });
@@ -259,6 +351,7 @@ test('random calls with random arguments never trap the module', async () => {
   const v = () => (rand() < 0.1 ? [x(), x()] : [x(), x(), x()]);
   const world = await World.scene('stress', { seed: 5 });
   const cube = builtin('cube');
+  const pieces = slabPieces(4);
   let ok = 0;
   let refused = 0;
   for (let i = 0; i < 200; i++) {
@@ -272,6 +365,8 @@ test('random calls with random arguments never trap the module', async () => {
       () => world.setVelocity(id, v(), v()),
       () => world.add(cube, { position: v(), material: { strength: x(), pieces: Math.floor(x()) } }),
       () => world.remove(id),
+      () => world.addStructure(pieces, { position: v(), material: { density: x(), toughness: x(), impactRadius: x() }, anchors: [{ box: { min: v(), max: v() } }] }),
+      () => world.addStructureOnHit(cube, { position: v(), material: { impactStrength: x(), tension: { elastic: x() } }, fracture: { fragmentCount: Math.floor(x()) } }),
     ];
     try {
       calls[Math.floor(rand() * calls.length)]();

@@ -95,6 +95,14 @@ async function physics(): Promise<string> {
   world.addDamageable([new BoxGeometry(), chipped], { health: 2, thresholds: [1] });
   world.addPrefractured(builtin('torus'), fracture(builtin('torus'), { fragmentCount: 8 }));
   world.spawnProjectile({ origin: [0, 1, 5], velocity: [0, 0, -30], radius: 0.1 });
+  const structure: number = world.addStructure(fracture(new BoxGeometry(2, 1, 0.25), { fragmentCount: 12 }), {
+    position: [0, 0.5, 0],
+    anchors: [{ below: { point: [0, 0.01, 0], normal: [0, 1, 0] } }, { box: { min: [-1, 0, -1], max: [1, 0.1, 1] } }],
+    material: { density: 1800, tension: { elastic: 2e4, fatal: 2e4 }, bondFriction: 0.7, solver: { maxIterations: 12 } },
+  });
+  world.addStructureOnHit(new BoxGeometry(), { fracture: { fractureMethod: 'voronoi', fragmentCount: 20 }, anchorToStatics: false });
+  const segments: Float32Array = world.bondSegments();
+  void [structure, segments];
   const stop = world.on('fracture', (f) => void f.fragments.map((n: number) => world.get(n)));
   world.on('added', (e) => {
     e.object.castShadow = e.kind === 'fragment';
