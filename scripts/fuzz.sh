@@ -10,7 +10,10 @@
 # regression test (crates/shardkit/tests/regressions.rs) with the input kept in the repo.
 # Environment: FUZZ_SANITIZER (default none: the targets check properties, not memory;
 # address for unsafe code); SHARDKIT_FUZZ_ALL=1 takes self-intersecting solids too (any
-# typed error is accepted for them, a broken piece is not).
+# typed error is accepted for them, a broken piece is not). A pass of at most 60 s a target
+# builds the targets at opt-level 1 (CARGO_PROFILE_RELEASE_OPT_LEVEL, unless set): on 2
+# cores the build took 150 s instead of 256 s at opt-level 3, which a short pass never
+# wins back in executions.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 root="$PWD"
@@ -21,6 +24,9 @@ fi
 seconds="$1"
 shift
 sanitizer="${FUZZ_SANITIZER:-none}"
+if [ "$seconds" -le 60 ]; then
+  export CARGO_PROFILE_RELEASE_OPT_LEVEL="${CARGO_PROFILE_RELEASE_OPT_LEVEL:-1}"
+fi
 
 if ! rustup toolchain list | grep -q '^nightly'; then
   rustup toolchain install nightly --profile minimal
