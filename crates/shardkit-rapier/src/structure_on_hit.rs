@@ -15,7 +15,7 @@ use crate::world::{ColliderStyle, DestructionWorld, ObjectId, ObjectKind, WorldE
 use rapier3d::math::{Pose, Vector};
 use rapier3d::prelude::*;
 use shardkit::{anchor_bonds, fracture, Anchor, Fragment, Method, Solid};
-use std::collections::BTreeMap;
+use std::collections::BTreeSet;
 use std::sync::Arc;
 
 /// An object that becomes a structure at its first hard hit.
@@ -112,18 +112,18 @@ impl DestructionWorld {
         if self.latent.is_empty() {
             return;
         }
-        let mut struck: BTreeMap<ObjectId, ()> = BTreeMap::new();
+        let mut struck: BTreeSet<ObjectId> = BTreeSet::new();
         for h in hits.iter() {
             let Some(&object) = self.by_collider.get(&h.collider) else {
                 continue;
             };
             if let Some(l) = self.latent.get(&object) {
                 if h.force >= l.material.impact_strength {
-                    struck.insert(object, ());
+                    struck.insert(object);
                 }
             }
         }
-        for object in struck.into_keys() {
+        for object in struck {
             let old = self.objects[&object].colliders.clone();
             let Some((id, pose)) = self.wake(object) else {
                 continue;

@@ -552,17 +552,18 @@ fn a_wall_becomes_a_structure_at_its_first_hard_hit() {
     assert!(fixed >= 1 && moving >= 1, "{fixed} fixed, {moving} moving");
 }
 
+/// A unit cube standing on the floor, at the origin.
+fn floor_cube() -> Solid {
+    let cube = builtin::cube(1.0).map_positions(|p| [p[0], p[1] + 0.5, p[2]]);
+    Solid::new(cube.unwrap()).unwrap()
+}
+
 /// A hit below the impact strength leaves a waiting structure whole.
 #[test]
 fn a_soft_hit_leaves_a_waiting_structure_whole() {
     let mut w = world();
     let parts = StructureOnHit {
-        solid: Solid::new(
-            builtin::cube(1.0)
-                .map_positions(|p| [p[0], p[1] + 0.5, p[2]])
-                .unwrap(),
-        )
-        .unwrap(),
+        solid: floor_cube(),
         method: shardkit::Method::Voronoi(Default::default()),
         anchors: Vec::new(),
         anchor_to_statics: true,
@@ -616,11 +617,13 @@ fn house_loses_its_corner_and_the_roof_over_it_drops() {
     let (mut over, mut dropped, mut far_roof, mut far_roof_stays) = (0, 0, 0, 0);
     let (mut far_walls, mut far_walls_stand) = (0, 0);
     for (p, q) in start.iter().zip(&end) {
-        let moved = !(distance(*p, *q) < 0.05);
+        // A piece whose body is gone (NaN) has moved.
+        let d = distance(*p, *q);
+        let moved = d.is_nan() || d >= 0.05;
         let roof = p[1] > 2.75;
         if roof && p[0] > 0.0 && p[2] > 0.0 {
             over += 1;
-            dropped += usize::from(!(p[1] - q[1] < 0.3));
+            dropped += usize::from(q[1].is_nan() || p[1] - q[1] >= 0.3);
         } else if roof && p[0] < 0.0 && p[2] < 0.0 {
             far_roof += 1;
             far_roof_stays += usize::from(!moved);
@@ -658,12 +661,7 @@ fn house_loses_its_corner_and_the_roof_over_it_drops() {
 fn a_waiting_structure_that_cannot_break_stays_whole() {
     let mut w = world();
     let parts = StructureOnHit {
-        solid: Solid::new(
-            builtin::cube(1.0)
-                .map_positions(|p| [p[0], p[1] + 0.5, p[2]])
-                .unwrap(),
-        )
-        .unwrap(),
+        solid: floor_cube(),
         method: shardkit::Method::Voronoi(shardkit::VoronoiOptions {
             sites: shardkit::Sites::Given(vec![[50.0, 50.0, 50.0]]),
             ..Default::default()
