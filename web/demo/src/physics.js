@@ -7,7 +7,8 @@ import { createStage, demoMaterials } from './stage.js';
 
 /** Pointer travel (px) under which a press and release is a click, not an orbit drag. */
 const CLICK_SLOP = 5;
-const PROJECTILE = { radius: 0.1, density: 7800 };
+/** The ball a click shoots: steel, of the panel's radius (a scene may give its own default). */
+const BALL_DENSITY = 7800;
 /** Frames kept for the frame-time figures the browser tests print. */
 const FRAME_LOG = 600;
 
@@ -18,7 +19,8 @@ function addPanel(panel, params, module) {
   const d = module.defaults ?? {};
   const p = (name, fallback) => params.get(name) ?? fallback;
   panel.select('click', ['shoot', 'break at cursor'], p('click', 'shoot') === 'break' ? 'break at cursor' : 'shoot');
-  panel.number('ball speed', Number(p('speed', 35)), { min: 1, max: 500 });
+  panel.number('ball speed', Number(p('speed', d.speed ?? 35)), { min: 1, max: 500 });
+  panel.number('ball radius', Number(p('ball', d.ball ?? 0.1)), { min: 0.05, max: 1, step: 0.05 });
   panel.number('seed', Number(p('seed', 1)), { min: 0 });
   panel.select('method', ['planar', 'voronoi', 'glass'], p('method', d.method ?? 'voronoi'));
   panel.number('pieces', Number(p('pieces', d.pieces ?? 20)), { min: 1, max: 2000 });
@@ -169,7 +171,7 @@ export async function runScene(module, { renderer, canvas, panel, status, params
     drawBonds();
   });
   panel.onChange((label) => {
-    if (label !== 'click' && label !== 'ball speed') reset();
+    if (label !== 'click' && label !== 'ball speed' && label !== 'ball radius') reset();
   });
 
   const raycaster = new Raycaster();
@@ -194,15 +196,16 @@ export async function runScene(module, { renderer, canvas, panel, status, params
     raycaster.setFromCamera(pointer, camera);
     const dir = raycaster.ray.direction.clone();
     const speed = panel.value('ball speed');
+    const ball = { radius: panel.value('ball radius'), density: BALL_DENSITY };
     try {
       if (panel.value('click') === 'shoot') {
         const origin = camera.position.clone().addScaledVector(dir, 0.3);
-        world.spawnProjectile({ origin, velocity: dir.multiplyScalar(speed), ...PROJECTILE });
+        world.spawnProjectile({ origin, velocity: dir.multiplyScalar(speed), ...ball });
         status.projectiles++;
       } else {
         const hit = pick(clientX, clientY);
         if (hit && (hit.kind === 'destructible' || hit.kind === 'fragment')) {
-          const mass = (4 / 3) * Math.PI * PROJECTILE.radius ** 3 * PROJECTILE.density;
+          const mass = (4 / 3) * Math.PI * ball.radius ** 3 * ball.density;
           world.breakAt(hit.id, hit.point, dir.multiplyScalar(mass * speed * 0.2));
         }
       }

@@ -294,6 +294,23 @@ for (const name of ['stress', 'bunny-drop']) {
   });
 }
 
+test('wall-collapse: a click shoots the scene\'s own ball (0.25 m), which knocks bricks free (issue 15)', async () => {
+  const { page, errors } = await open('?scene=wall-collapse&seed=1');
+  await until(page, (s) => s.bonds > 0);
+  const start = await status(page);
+  assert.equal(start.bondsBroken, 0, 'unscripted: nothing broke before the click');
+  assert.equal(await page.evaluate(() => Number(document.getElementById('opt-ball-radius').value)), 0.25, 'the scene\'s ball radius');
+  await clickOn(page, ['structure']);
+  // The default 0.1 m ball breaks 2 bonds of 237 here and frees no brick.
+  await until(page, (s) => s.islands > 1);
+  const after = await status(page);
+  assert.equal(after.projectiles, start.projectiles + 1, 'the click shot a ball');
+  await assertNotBlank(page);
+  await page.screenshot({ path: join(shots, 'wall-collapse-click.png') });
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('wall-collapse: the bonds toggle draws the bonds, and the shot breaks some (issue 15)', async () => {
   const { page, errors } = await open('?scene=wall-collapse&seed=2&scripted=1&bonds=1');
   await until(page, (s) => s.bondSegments > 0);
