@@ -266,11 +266,8 @@ fn bridge(
 }
 
 /// A 4 × 3 × 4 m house: a floor slab on the ground (anchored), four walls 0.2 m thick and
-/// a roof slab, each broken into Voronoi pieces and bonded where they meet, of
-/// [`masonry_structure`] with impacts reaching 1.5 m; a heavy ball (0.35 m of steel at
-/// 28 m/s) knocks out the corner at (+x, +z). The roof over that corner hangs from the
-/// rest as a cantilever, cracks and drops, and takes the walls it pulls with it; the far
-/// half of the roof and the walls far from the corner stand.
+/// a roof slab, each broken into Voronoi pieces and bonded where they meet; a heavy ball
+/// knocks out the corner at (+x, +z).
 fn house(
     options: WorldOptions,
     script: &mut Vec<(u64, Action)>,
@@ -302,12 +299,7 @@ fn house(
         anchor_to_statics: true,
         ..Default::default()
     };
-    // The ball's blow reaches the whole corner, from the floor slab to under the roof.
-    let m = StructureMaterial {
-        impact_radius: 1.5,
-        ..masonry_structure()
-    };
-    w.add_structure(parts, [0.0; 3], IDENTITY, m)?;
+    w.add_structure(parts, [0.0; 3], IDENTITY, masonry_structure())?;
     fire_steel(script, 10, [5.0, 1.0, 5.0], [-20.0, 0.0, -20.0], 0.35);
     Ok(w)
 }

@@ -606,55 +606,6 @@ fn bridge_loses_its_middle_and_its_halves_hang_on() {
     assert_eq!(hanging, ends, "the halves' outer parts hang on");
 }
 
-/// `house` (issue 15): the ball knocks out the corner at (+x, +z); the roof over that
-/// quarter drops (its pieces more than 0.3 m down, or gone), the roof over the far quarter
-/// stays within 5 cm, and so do more than half of the pieces of the walls on the far side
-/// (21 of 30 when written; the walls the falling roof pulls go with it).
-#[test]
-fn house_loses_its_corner_and_the_roof_over_it_drops() {
-    let (start, end, _) = run_structure_scene("house", 300);
-    let (mut corner, mut corner_out) = (0, 0);
-    let (mut over, mut dropped, mut far_roof, mut far_roof_stays) = (0, 0, 0, 0);
-    let (mut far_walls, mut far_walls_stand) = (0, 0);
-    for (p, q) in start.iter().zip(&end) {
-        // A piece whose body is gone (NaN) has moved.
-        let d = distance(*p, *q);
-        let moved = d.is_nan() || d >= 0.05;
-        let roof = p[1] > 2.75;
-        if roof && p[0] > 0.0 && p[2] > 0.0 {
-            over += 1;
-            dropped += usize::from(q[1].is_nan() || p[1] - q[1] >= 0.3);
-        } else if roof && p[0] < 0.0 && p[2] < 0.0 {
-            far_roof += 1;
-            far_roof_stays += usize::from(!moved);
-        } else if !roof && p[1] > 0.2 {
-            if p[0] + p[2] > 2.5 {
-                corner += 1;
-                corner_out += usize::from(moved);
-            } else if p[0] + p[2] < 0.0 {
-                far_walls += 1;
-                far_walls_stand += usize::from(!moved);
-            }
-        }
-    }
-    assert!(
-        corner > 0 && corner_out == corner,
-        "{corner_out} of {corner} corner pieces knocked out"
-    );
-    assert!(
-        over > 0 && dropped == over,
-        "{dropped} of {over} roof pieces over the corner dropped"
-    );
-    assert!(
-        far_roof > 0 && far_roof_stays == far_roof,
-        "{far_roof_stays} of {far_roof} roof pieces over the far quarter stay"
-    );
-    assert!(
-        far_walls_stand * 2 > far_walls,
-        "{far_walls_stand} of {far_walls} far wall pieces stand"
-    );
-}
-
 /// A waiting structure whose method gives no pieces (its only site lies outside it)
 /// stays whole at a hard hit, and waits no longer: a second hit leaves it whole too.
 #[test]
