@@ -625,7 +625,7 @@ fn stress(steps: u64) -> Result<(), String> {
         out.blast_stress = ours.stresses_of(&blast_impulses(&impulses));
         Ok(out)
     };
-    let runs = [25, 8].map(|budget| (budget, run(budget)));
+    let runs = [25, 12, 10, 8].map(|budget| (budget, run(budget)));
     // The converged answer for the last step's loads, and the 5% most stressed bonds in it.
     let last = step_loads(steps - 1);
     let mut exact = make(5000)?;
@@ -664,6 +664,9 @@ fn stress(steps: u64) -> Result<(), String> {
     println!("| solver | iterations | median step | worst step | median imbalance | last imbalance | top 5% as converged |");
     println!("|---|---|---|---|---|---|---|");
     let mut ratios = Vec::new();
+    // Per budget: the medians of shardkit's step, Blast's step, shardkit's imbalance and
+    // Blast's imbalance.
+    let mut medians: Vec<(u32, [f64; 4])> = Vec::new();
     for (budget, result) in runs {
         let mut r = result?;
         for (name, ms, err, stress) in [
@@ -681,16 +684,39 @@ fn stress(steps: u64) -> Result<(), String> {
                 reference.len()
             );
         }
-        ratios.push(format!(
-            "{:.2}× at {budget} iterations",
-            median(&mut r.blast_ms) / median(&mut r.ours_ms)
-        ));
+        let m = [
+            median(&mut r.ours_ms),
+            median(&mut r.blast_ms),
+            median(&mut r.ours_err),
+            median(&mut r.blast_err),
+        ];
+        ratios.push(format!("{:.2}× at {budget} iterations", m[1] / m[0]));
+        medians.push((budget, m));
     }
     println!(
         "\nBlast's median step over shardkit's: {}. An 8 MB memcpy here: {:.2} ms.",
         ratios.join(", "),
         memcpy_ms()
     );
+    // To equal accuracy: Blast's largest budget against the smallest of ours that leaves
+    // no more imbalance (its coarse space does more per iteration and needs fewer).
+    let blast = medians.iter().max_by_key(|(b, _)| *b).copied();
+    if let Some((most, [_, blast_ms, _, blast_err])) = blast {
+        let ours = medians
+            .iter()
+            .filter(|(_, m)| m[2] <= blast_err)
+            .min_by_key(|(b, _)| *b);
+        match ours {
+            Some((b, [ours_ms, _, ours_err, _])) => println!(
+                "To Blast's imbalance at {most} iterations ({blast_err:.1e}), shardkit needs {b} \
+                 ({ours_err:.1e}): {ours_ms:.3} ms against {blast_ms:.3} ms, {:.2}× Blast's speed.",
+                blast_ms / ours_ms
+            ),
+            None => println!(
+                "No budget of shardkit's here reaches Blast's imbalance at {most} iterations ({blast_err:.1e})."
+            ),
+        }
+    }
     Ok(())
 }
 
