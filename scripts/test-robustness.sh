@@ -25,6 +25,17 @@ fi
 t0=$SECONDS
 stage() { echo "== $* ($((SECONDS - t0)) s so far)"; }
 
+# The fuzz targets' build (nightly, its own target folder: about 2.5 minutes on 2 cores)
+# runs beside the checks below, most of which use one core; the fuzz pass at the end
+# waits for it. (scripts/test.sh has built it already, beside its own tests: then this
+# build finds nothing to do.)
+fuzz_build_job=
+if [ "$fuzz_seconds" -gt 0 ]; then
+  mkdir -p target
+  ./scripts/fuzz.sh --build "$fuzz_seconds" >target/fuzz-build.log 2>&1 &
+  fuzz_build_job=$!
+fi
+
 stage "corpus is what scripts/make-corpus.py makes"
 python3 scripts/make-corpus.py --check
 if [ -d web/shardkit/node_modules/three ]; then
@@ -71,7 +82,13 @@ if [ "$extra" = 0 ]; then
 fi
 
 if [ "$fuzz_seconds" -gt 0 ]; then
-  stage "fuzz: every target for ${fuzz_seconds} s"
+  stage "fuzz: every target for ${fuzz_seconds} s (its build began at the start)"
+  if ! wait "$fuzz_build_job"; then
+    cat target/fuzz-build.log >&2
+    echo "test-robustness.sh: the fuzz targets' build failed (log above)" >&2
+    exit 1
+  fi
+  tail -n 1 target/fuzz-build.log
   ./scripts/fuzz.sh "$fuzz_seconds"
 fi
 stage "robustness checks passed"

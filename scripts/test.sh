@@ -23,14 +23,39 @@ wait_for_debian() {
 # out the unit-test builds of the targets that have no unit tests (`test = false`: the
 # CLI and benchmark binaries, the Rapier layer's library); benches and examples build
 # and run in test mode as well.
+# Each part says when it starts, so that a log shows where the time goes.
+part() { echo "== test.sh: $* (at ${SECONDS} s)"; }
+fuzz_seconds="${FUZZ_SECONDS:-5}"
+part "workspace tests, every feature"
+cargo test --workspace --all-features --tests --benches --examples --no-run "$@"
+# The fuzz targets' build (nightly, in fuzz/target: about 2.5 minutes of both cores) runs
+# from here at low priority, beside the test runs below, which often leave a core idle;
+# the fuzz pass at the end finds it done.
+fuzz_build_job=
+if [ "$fuzz_seconds" -gt 0 ]; then
+  nice ./scripts/fuzz.sh --build "$fuzz_seconds" >target/fuzz-build-early.log 2>&1 &
+  fuzz_build_job=$!
+fi
 cargo test --workspace --all-features --tests --benches --examples "$@"
+part "the core without features"
 cargo test -p shardkit --no-default-features --lib
+part "doc tests"
 cargo test --workspace --doc --all-features
 wait_for_debian
+part "glTF files in three.js"
 ./scripts/test-gltf.sh
+part "the npm package and the demo"
 ./scripts/test-web.sh
 # The Python package (pytest) and the Blender add-on (headless Blender).
+part "Python and Blender"
 ./scripts/test-python.sh
 # Issue 7's checks that the runs above leave out: serial goldens, 10 million triangles,
 # a short pass of every fuzz target (nightly; 5 s each unless FUZZ_SECONDS says).
-FUZZ_SECONDS="${FUZZ_SECONDS:-5}" ./scripts/test-robustness.sh --extra
+part "robustness"
+if [ -n "$fuzz_build_job" ] && ! wait "$fuzz_build_job"; then
+  cat target/fuzz-build-early.log >&2
+  echo "test.sh: the fuzz targets' build failed (log above)" >&2
+  exit 1
+fi
+FUZZ_SECONDS="$fuzz_seconds" ./scripts/test-robustness.sh --extra
+part "every test passed"

@@ -102,7 +102,9 @@ function insideIndexOfFragment(fragment, given) {
  */
 function wasmSolid(mesh, name, weld, insideIndex) {
   if (mesh === null || typeof mesh !== 'object') throw new ShardkitError('MeshError', `${name} must be a BufferGeometry or MeshArrays`);
-  const a = meshArrays(mesh.isBufferGeometry ? geometryToArrays(mesh, { copy: insideIndex !== undefined }) : mesh);
+  // Only the materials change below, and they are copied there: the other arrays are the
+  // geometry's own.
+  const a = meshArrays(mesh.isBufferGeometry ? geometryToArrays(mesh) : mesh);
   if (insideIndex !== undefined && a.materials) {
     // The group of a fragment's inside faces back to the core's inside material, so that
     // the world finds bonds where two fragments' inside faces meet.
