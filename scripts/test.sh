@@ -29,8 +29,9 @@ fuzz_seconds="${FUZZ_SECONDS:-5}"
 part "workspace tests, every feature"
 cargo test --workspace --all-features --tests --benches --examples --no-run "$@"
 # The fuzz targets' build (nightly, in fuzz/target: about 2.5 minutes of both cores) runs
-# from here at low priority, beside the test runs below, which often leave a core idle;
-# the fuzz pass at the end finds it done.
+# from here at low priority, beside the test runs below, which leave a core idle about
+# half the time; the web tests wait for what is left of it, as the browser tests are
+# slowed by a build beside them.
 fuzz_build_job=
 if [ "$fuzz_seconds" -gt 0 ]; then
   nice ./scripts/fuzz.sh --build "$fuzz_seconds" >target/fuzz-build-early.log 2>&1 &
@@ -44,18 +45,34 @@ cargo test --workspace --doc --all-features
 wait_for_debian
 part "glTF files in three.js"
 ./scripts/test-gltf.sh
-part "the npm package and the demo"
-./scripts/test-web.sh
-# The Python package (pytest) and the Blender add-on (headless Blender).
-part "Python and Blender"
-./scripts/test-python.sh
-# Issue 7's checks that the runs above leave out: serial goldens, 10 million triangles,
-# a short pass of every fuzz target (nightly; 5 s each unless FUZZ_SECONDS says).
-part "robustness"
+part "the fuzz targets' build, begun beside the tests"
 if [ -n "$fuzz_build_job" ] && ! wait "$fuzz_build_job"; then
   cat target/fuzz-build-early.log >&2
   echo "test.sh: the fuzz targets' build failed (log above)" >&2
   exit 1
 fi
-FUZZ_SECONDS="$fuzz_seconds" ./scripts/test-robustness.sh --extra
+part "the npm package and the demo"
+./scripts/test-web.sh
+# The Python package (pytest) and the Blender add-on (headless Blender), beside issue 7's
+# checks that the runs above leave out (serial goldens, 10 million triangles on one core,
+# a short pass of every fuzz target: nightly, 5 s each unless FUZZ_SECONDS says). The
+# Python log is printed when both are done.
+part "Python and Blender (log: target/test-python.log), beside the robustness checks"
+./scripts/test-python.sh >target/test-python.log 2>&1 &
+python_job=$!
+robustness_status=0
+FUZZ_SECONDS="$fuzz_seconds" ./scripts/test-robustness.sh --extra || robustness_status=$?
+part "Python and Blender: the result"
+python_status=0
+wait "$python_job" || python_status=$?
+cat target/test-python.log
+if [ "$python_status" -ne 0 ]; then
+  echo "test.sh: the Python and Blender tests failed (log above)" >&2
+fi
+if [ "$robustness_status" -ne 0 ]; then
+  echo "test.sh: the robustness checks failed (scripts/test-robustness.sh, above the Python log)" >&2
+fi
+if [ "$python_status" -ne 0 ] || [ "$robustness_status" -ne 0 ]; then
+  exit 1
+fi
 part "every test passed"
