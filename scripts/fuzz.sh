@@ -4,8 +4,9 @@
 #   scripts/fuzz.sh SECONDS [TARGET...]     (default: every target; 0 replays the seeds
 #                                            and past crashes only)
 #   scripts/fuzz.sh --build SECONDS         only the build a pass of SECONDS would use
-#                                           (scripts/test-robustness.sh runs it beside
-#                                           other work, so that the pass finds it done)
+#                                           (scripts/test.sh and test-robustness.sh run
+#                                           it beside other work, so that the pass finds
+#                                           it done)
 # Needs the nightly toolchain (rustup); installs cargo-fuzz 0.13.1 if it is missing. Each
 # target starts from its seed corpus fuzz/corpus/<target>/ (committed, small) and grows a
 # working corpus in target/fuzz-corpus/<target>/ (not committed). A crash leaves its input
