@@ -4,7 +4,12 @@ Object > Shardkit Fracture, or the "Shardkit" tab of the 3D view's sidebar, or
 ``bpy.ops.object.shardkit_fracture(method="VORONOI", pieces=50, seed=0)``. The pieces
 keep the source's UVs, normals and materials; their inside faces get planar UVs and the
 inside material. With "Add rigid bodies" each piece gets an active rigid body (convex
-hull shape, mass = density x its exact volume), so pressing play drops them.
+hull shape, mass = density x its exact volume), so pressing play drops them. With "Bond
+pieces" the pieces that touch are held together by breakable Fixed constraints, one per
+bond (``shardkit.bonds``: where their inside faces meet), whose breaking impulse is the
+bond strength (Pa) x the bond's area x one substep; with "Anchor bottom" the pieces that
+reach the bottom of the source are passive, so a wall or a column stands until its bonds
+break.
 
 The add-on needs the ``shardkit`` Python package (crates/shardkit-py in the shardkit
 repository). It uses, in this order: a ``shardkit`` already importable in Blender's
@@ -223,6 +228,15 @@ def _props():
         "collection": StringProperty(name="Collection", default="",
                                      description="Collection for the pieces; empty: '<object> Pieces'"),
         "rigid_bodies": BoolProperty(name="Add Rigid Bodies", default=False),
+        "bonds": BoolProperty(name="Bond Pieces", default=False,
+                              description="Hold the pieces together where they touch with breakable Fixed "
+                                          "constraints (adds rigid bodies)"),
+        "bond_strength": FloatProperty(name="Bond Strength", default=1e5, min=0.0, soft_max=1e8,
+                                       description="Stress (Pa) a bond holds: its breaking impulse is strength x "
+                                                   "bond area x one rigid-body substep"),
+        "anchor_bottom": BoolProperty(name="Anchor Bottom", default=False,
+                                      description="Pieces that reach the lowest 1% of the source's height become "
+                                                  "passive rigid bodies (bonded to the world)"),
         "density": FloatProperty(name="Density", default=1000.0, min=1e-6,
                                  description="Mass per unit volume (mass = density x exact volume)"),
         "hide_source": BoolProperty(name="Hide Source", default=True),
@@ -319,7 +333,8 @@ class SHARDKIT_OT_fracture(bpy.types.Operator):
             coll.objects.link(obj)
             pieces.append((obj, fragment))
 
-        if self.rigid_bodies and pieces:
+        bonded = 0
+        if (self.rigid_bodies or self.bonds) and pieces:
             scene = context.scene
             if scene.rigidbody_world is None:
                 with context.temp_override(scene=scene):
@@ -329,16 +344,64 @@ class SHARDKIT_OT_fracture(bpy.types.Operator):
                     bpy.ops.rigidbody.object_add(type="ACTIVE")
                 obj.rigid_body.collision_shape = "CONVEX_HULL"
                 obj.rigid_body.mass = self.density * fragment.volume
+            if self.bonds:
+                bonded = self.add_bonds(context, sk, pieces, vertices, name)
         if self.hide_source:
             source.hide_set(True)
             source.hide_render = True
         done = time.perf_counter()
         self.report(
             {"INFO"},
-            f"{len(pieces)} pieces in {coll.name}: fracture {1000 * (broke - start):.0f} ms, "
+            f"{len(pieces)} pieces in {coll.name}" + (f", {bonded} bonds" if self.bonds else "")
+            + f": fracture {1000 * (broke - start):.0f} ms, "
             f"objects {1000 * (done - broke):.0f} ms",
         )
         return {"FINISHED"}
+
+
+    def add_bonds(self, context, sk, pieces, vertices, name):
+        """Breakable Fixed constraints between the pieces that touch (``shardkit.bonds``),
+        each at its bond's centroid, in the collection '<name> Bonds'; pieces bonded to
+        the world (Anchor Bottom) become passive. Returns the number of constraints."""
+        anchors = []
+        if self.anchor_bottom:
+            low, high = float(vertices[:, 2].min()), float(vertices[:, 2].max())
+            anchors.append({"below": {"point": (0.0, 0.0, low + 0.01 * (high - low)), "normal": (0.0, 0.0, 1.0)}})
+        bonds = sk.bonds([f for _, f in pieces], anchors=anchors)
+        scene = context.scene
+        world = scene.rigidbody_world
+        # Bullet compares the breaking threshold with the impulse of one substep.
+        steps_per_second = scene.render.fps / scene.render.fps_base * max(world.substeps_per_frame, 1)
+        coll_name = f"{name} Bonds"
+        coll = bpy.data.collections.get(coll_name) or bpy.data.collections.new(coll_name)
+        if coll.name not in scene.collection.children:
+            scene.collection.children.link(coll)
+        layer = context.view_layer
+        active = layer.objects.active
+        count = 0
+        size = 0.1 * float(np.max(vertices.max(axis=0) - vertices.min(axis=0))) / max(len(pieces), 1) ** (1 / 3)
+        for (i, j), area, centroid in zip(bonds.pairs.tolist(), bonds.area, bonds.centroid):
+            a = pieces[i][0]
+            if j == sk.WORLD:
+                a.rigid_body.type = "PASSIVE"
+                continue
+            empty = bpy.data.objects.new(f"{a.name}.bond.{count:04d}", None)
+            empty.location = tuple(centroid)
+            empty.empty_display_size = size
+            coll.objects.link(empty)
+            # constraint_add works on the view layer's active object (a context override
+            # of `object` is not enough in Blender 3.4).
+            layer.objects.active = empty
+            bpy.ops.rigidbody.constraint_add(type="FIXED")
+            c = empty.rigid_body_constraint
+            c.object1 = a
+            c.object2 = pieces[j][0]
+            c.use_breaking = True
+            c.breaking_threshold = self.bond_strength * float(area) / steps_per_second
+            empty["shardkit_bond_area"] = float(area)
+            count += 1
+        layer.objects.active = active
+        return count
 
 
 class SHARDKIT_PG_settings(bpy.types.PropertyGroup):
@@ -374,6 +437,11 @@ class SHARDKIT_PT_panel(bpy.types.Panel):
         row = layout.row()
         row.enabled = s.rigid_bodies
         row.prop(s, "density")
+        layout.prop(s, "bonds")
+        row = layout.row()
+        row.enabled = s.bonds
+        row.prop(s, "bond_strength")
+        row.prop(s, "anchor_bottom")
         row = layout.row()
         row.enabled = s.method == "VORONOI"
         row.prop_search(s, "sites_object", bpy.data, "objects")

@@ -14,7 +14,9 @@ The add-on registers (operator, menu entry, panel); the operator on the built-in
 collection, each manifold by bmesh (every edge has exactly two faces), whose volumes add
 up to the bunny's; with rigid bodies asked, each piece has a convex-hull rigid body whose
 mass is density x volume; the source's UVs and materials are kept and the inside faces
-get the inside material."""
+get the inside material; with Bond Pieces, the touching pieces are held by breakable Fixed
+constraints (threshold = strength x area / substep) and the bottom pieces are passive, so
+a bonded column stands for 40 frames and a weakly bonded one falls apart."""
 
 import os
 import sys
@@ -74,6 +76,64 @@ def run(pieces, rigid, method="VORONOI", collection="Bunny Pieces"):
     )
     print(f"  {method} {pieces} pieces: {result} in {time.perf_counter() - start:.2f} s")
     return result, bpy.data.collections.get(collection)
+
+
+def make_column(name, x):
+    """A 0.4 x 0.4 x 2 m column standing on z = 0 at (x, 0)."""
+    lo, hi = (x - 0.2, -0.2, 0.0), (x + 0.2, 0.2, 2.0)
+    co = [tuple(hi[i] if (k >> i) & 1 else lo[i] for i in range(3)) for k in range(8)]
+    quads = [(0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5)]
+    me = bpy.data.meshes.new(name)
+    me.from_pydata(co, [], quads)
+    me.update()
+    obj = bpy.data.objects.new(name, me)
+    bpy.context.scene.collection.objects.link(obj)
+    bpy.context.view_layer.objects.active = obj
+    return obj
+
+
+def world_position(obj):
+    return np.array(obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).matrix_world.translation)
+
+
+def check_bonded_columns():
+    """Bond Pieces: a column anchored at its bottom stands on its bonds for 40 frames;
+    the same column with bonds of almost no strength falls apart."""
+    scene = bpy.context.scene
+    columns = {}
+    for name, x, strength in (("Column", 10.0, 1e7), ("Weak", 14.0, 1e-3)):
+        make_column(name, x)
+        result = bpy.ops.object.shardkit_fracture(
+            method="VORONOI", pieces=6, seed=3, collection=f"{name} Pieces", bonds=True,
+            bond_strength=strength, anchor_bottom=True, density=2400.0
+        )
+        check(result == {"FINISHED"}, f"{name}: the bonded fracture finishes")
+        pieces = list(bpy.data.collections[f"{name} Pieces"].objects)
+        bonds = list(bpy.data.collections[f"{name} Pieces Bonds"].objects)
+        columns[name] = pieces
+        check(len(pieces) == 6 and len(bonds) >= 5, f"{name}: 6 pieces, {len(bonds)} bonds (at least 5)")
+        steps = scene.render.fps / scene.render.fps_base * scene.rigidbody_world.substeps_per_frame
+        ok = True
+        for e in bonds:
+            c = e.rigid_body_constraint
+            ok &= c is not None and c.type == "FIXED" and c.use_breaking
+            ok &= c.object1 in pieces and c.object2 in pieces and c.object1 != c.object2
+            expected = strength * e["shardkit_bond_area"] / steps
+            ok &= e["shardkit_bond_area"] > 0 and abs(c.breaking_threshold - expected) <= 1e-4 * expected
+        check(ok, f"{name}: each bond is a breakable Fixed constraint between two pieces, threshold = strength x area / step")
+        lowest = {o.name: min((o.matrix_world @ v.co).z for v in o.data.vertices) for o in pieces}
+        passive = {o.name for o in pieces if o.rigid_body.type == "PASSIVE"}
+        check(passive and passive == {n for n, z in lowest.items() if z < 0.02},
+              f"{name}: the pieces at the bottom, and only those, are passive ({len(passive)})")
+    start = {o.name: world_position(o) for p in columns.values() for o in p}
+    scene.frame_start = 1
+    for frame in range(1, 41):
+        scene.frame_set(frame)
+    moved = {o.name: float(np.linalg.norm(world_position(o) - start[o.name])) for p in columns.values() for o in p}
+    stand = max(moved[o.name] for o in columns["Column"])
+    check(stand < 0.01, f"the bonded column stands: no piece moved 1 cm in 40 frames (most {stand:.4f} m)")
+    top = max(columns["Weak"], key=lambda o: start[o.name][2])
+    check(moved[top.name] > 0.3, f"the weakly bonded column falls apart: its top piece moved {moved[top.name]:.2f} m")
 
 
 def load_addon():
@@ -146,6 +206,8 @@ def main():
     bpy.context.view_layer.objects.active = bunny
     result, coll = run(12, rigid=False, method="GLASS", collection="Glass Pieces")
     check(result == {"FINISHED"} and len(coll.objects) >= 2, f"glass: {len(coll.objects)} pieces")
+
+    check_bonded_columns()
 
     if ZIP:
         addon_utils.disable("shardkit_fracture", default_set=True)

@@ -56,6 +56,15 @@ pyo3::create_exception!(
     "An argument of the Python API is of the wrong type, shape or range."
 );
 
+pyo3::create_exception!(
+    shardkit,
+    StressError,
+    PyValueError,
+    "Bonds, fragments, a material, settings or loads that make no structure (shardkit::StressError, shardkit::SupportGraphError)."
+);
+
+mod structures;
+
 /// The most fragments (or sites) one call may ask for, as in the npm package.
 const MAX_FRAGMENTS: usize = 10_000;
 
@@ -602,6 +611,21 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("PlaneError", py.get_type::<PlaneError>())?;
     m.add("RepairError", py.get_type::<RepairError>())?;
     m.add("OptionsError", py.get_type::<OptionsError>())?;
+    m.add("StressError", py.get_type::<StressError>())?;
+    m.add("WORLD", sk::WORLD)?;
+    let c = sk::StressMaterial::CONCRETE;
+    let limits = |l: sk::StressLimits| (l.elastic, l.fatal);
+    m.add(
+        "CONCRETE",
+        (
+            limits(c.compression),
+            limits(c.tension),
+            limits(c.shear),
+            c.friction,
+        ),
+    )?;
+    m.add_class::<structures::PyStressSolver>()?;
+    m.add_function(wrap_pyfunction!(structures::bonds, m)?)?;
     m.add_function(wrap_pyfunction!(fracture, m)?)?;
     m.add_function(wrap_pyfunction!(prepare, m)?)?;
     m.add_function(wrap_pyfunction!(slice, m)?)?;

@@ -7,8 +7,11 @@ faces and materials). The work is done by the Rust core with the GIL released; t
 module only checks shapes and dtypes and converts arrays.
 
 Errors are subclasses of ``ValueError`` named like the Rust ones (``MeshError``,
-``InvariantError``, ``FractureError``, ``CutError``, ``PlaneError``, ``RepairError``),
-with the core's message; a bad argument raises ``OptionsError``.
+``InvariantError``, ``FractureError``, ``CutError``, ``PlaneError``, ``RepairError``,
+``StressError``), with the core's message; a bad argument raises ``OptionsError``.
+
+Structures: :func:`bonds` finds where fragments touch (and the anchors they reach), and
+:class:`StressSolver` loads them and breaks the bonds past a material's limits.
 """
 
 from __future__ import annotations
@@ -29,6 +32,7 @@ from ._native import (
     OptionsError,
     PlaneError,
     RepairError,
+    StressError,
 )
 
 __all__ = [
@@ -43,6 +47,13 @@ __all__ = [
     "OptionsError",
     "PlaneError",
     "RepairError",
+    "StressError",
+    "StressSolver",
+    "StressStep",
+    "Bonds",
+    "CONCRETE",
+    "WORLD",
+    "bonds",
     "builtin",
     "fracture",
     "inspect",
@@ -359,3 +370,7 @@ def builtin(name):
     if not isinstance(name, str):
         raise OptionsError(f"name must be a string, got {type(name).__name__}")
     return Mesh._from(_native.builtin(name))
+
+
+# Structures (bonds and the stress solver) use the helpers above.
+from .structures import CONCRETE, WORLD, Bonds, StressSolver, StressStep, bonds  # noqa: E402

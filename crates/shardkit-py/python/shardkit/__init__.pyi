@@ -75,3 +75,63 @@ def repair(
     max_hole_edges: int = 1000, weld: Union[bool, float] = True,
 ) -> Tuple[Mesh, dict]: ...
 def builtin(name: str) -> Mesh: ...
+
+class StressError(ValueError): ...
+
+WORLD: int
+CONCRETE: dict
+
+class Bonds:
+    pairs: npt.NDArray[np.uint32]
+    area: npt.NDArray[np.float64]
+    centroid: npt.NDArray[np.float64]
+    normal: npt.NDArray[np.float64]
+    def __init__(
+        self, pairs: npt.ArrayLike, area: npt.ArrayLike, centroid: npt.ArrayLike, normal: npt.ArrayLike
+    ) -> None: ...
+    def anchored(self) -> npt.NDArray[np.bool_]: ...
+    def __len__(self) -> int: ...
+
+def bonds(fragments: Sequence[Mesh], *, anchors: Union[dict, Sequence[dict]] = (), min_area: float = 1e-12) -> Bonds: ...
+
+class StressStep:
+    iterations: int
+    residual: float
+    damaged: npt.NDArray[np.uint32]
+    broken: npt.NDArray[np.uint32]
+    splits: list[Tuple[int, list[int]]]
+
+class StressSolver:
+    def __init__(
+        self,
+        fragments: Sequence[Fragment],
+        bonds: Bonds,
+        *,
+        material: Optional[dict] = None,
+        iterations: int = 25,
+        tolerance: float = 1e-6,
+        area_weighted: bool = True,
+        max_breaks: int = 0,
+        wear_residual: float = 1e-2,
+    ) -> None: ...
+    def step(
+        self, gravity: Optional[_Point] = None, *, forces: Optional[npt.ArrayLike] = None,
+        torques: Optional[npt.ArrayLike] = None,
+    ) -> StressStep: ...
+    def solve(
+        self, gravity: Optional[_Point] = None, *, forces: Optional[npt.ArrayLike] = None,
+        torques: Optional[npt.ArrayLike] = None,
+    ) -> Tuple[int, float]: ...
+    def break_bonds(self, bonds: npt.ArrayLike) -> list[Tuple[int, list[int]]]: ...
+    @property
+    def health(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def stresses(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def impulses(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def islands(self) -> npt.NDArray[np.uint32]: ...
+    @property
+    def anchored_islands(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def alive_bonds(self) -> int: ...
