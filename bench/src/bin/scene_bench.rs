@@ -600,8 +600,9 @@ fn stress(steps: u64) -> Result<(), String> {
     // Each step pushes a different top cube sideways, as impacts would.
     let top = nodes.len() - 100;
     let step_loads = |s: u64| loads(&nodes, top + (s as usize * 37) % 100, [2e6, 0.0, 5e5]);
-    // Both solvers at each budget, stepped in turn so that both see the same machine.
-    let run = |budget: u32| -> Result<Run, String> {
+    // Both solvers, ours at `budget` and Blast's at `blast_budget` iterations, stepped in
+    // turn so that both see the same machine.
+    let run_pair = |budget: u32, blast_budget: u32| -> Result<Run, String> {
         let mut ours = make(budget)?;
         let mut blast = blast_processor(&nodes, &bonds)?;
         let mut impulses = vec![StressImpulse::default(); bonds.len()];
@@ -613,7 +614,7 @@ fn stress(steps: u64) -> Result<(), String> {
             ours.solve(&load).map_err(|e| e.to_string())?;
             out.ours_ms.push(t.elapsed().as_secs_f64() * 1e3);
             let t = std::time::Instant::now();
-            blast_solve(&mut blast, &mut impulses, &velocities, budget, s > 0);
+            blast_solve(&mut blast, &mut impulses, &velocities, blast_budget, s > 0);
             out.blast_ms.push(t.elapsed().as_secs_f64() * 1e3);
             out.ours_err
                 .push(force_imbalance(&graph, &nodes, ours.impulses(), &load));
@@ -625,7 +626,7 @@ fn stress(steps: u64) -> Result<(), String> {
         out.blast_stress = ours.stresses_of(&blast_impulses(&impulses));
         Ok(out)
     };
-    let runs = [25, 12, 10, 8].map(|budget| (budget, run(budget)));
+    let runs = [25, 12, 10, 8].map(|budget| (budget, run_pair(budget, budget)));
     // The converged answer for the last step's loads, and the 5% most stressed bonds in it.
     let last = step_loads(steps - 1);
     let mut exact = make(5000)?;
@@ -715,6 +716,18 @@ fn stress(steps: u64) -> Result<(), String> {
             None => println!(
                 "No budget of shardkit's here reaches Blast's imbalance at {most} iterations ({blast_err:.1e})."
             ),
+        }
+        // The same two budgets again, stepped in turn, so that the machine's drift between
+        // the runs above (often ±30% here) does not enter the ratio.
+        if let Some((b, _)) = ours {
+            let mut r = run_pair(*b, most)?;
+            let (o, t) = (median(&mut r.ours_ms), median(&mut r.blast_ms));
+            println!(
+                "The same budgets stepped in turn ({b} against {most} iterations): shardkit \
+                 {o:.3} ms, Blast {t:.3} ms, {:.2}× Blast's speed; an 8 MB memcpy: {:.2} ms.",
+                t / o,
+                memcpy_ms()
+            );
         }
     }
     Ok(())
