@@ -79,6 +79,8 @@ export async function runScene(module, { renderer, canvas, panel, status, params
     steps: 0,
     builds: 0,
     frameLog: [],
+    worstFractureFrameMs: null,
+    hudGraph: null,
     hudLines: [],
     bonds: null,
     bondsBroken: 0,
@@ -286,8 +288,10 @@ export async function runScene(module, { renderer, canvas, panel, status, params
     update(now, dt) {
       const reports = world.advance(dt / 1000);
       let stepMs = 0;
+      let fractured = false;
       for (const r of reports) {
         stepMs += r.physicsMs + r.fractureMs;
+        fractured ||= r.fractures.length > 0 || r.splits > 0;
         status.fragments = r.fragments;
         status.triangles = r.triangles;
         if (r.bonds > 0 || r.bondsBroken > 0) {
@@ -298,7 +302,8 @@ export async function runScene(module, { renderer, canvas, panel, status, params
       }
       drawBonds();
       status.steps += reports.length;
-      status.frameLog.push({ dt, stepMs, steps: reports.length, fragments: status.fragments });
+      status.frameLog.push({ dt, stepMs, steps: reports.length, fragments: status.fragments, fractured });
+      if (fractured) status.worstFractureFrameMs = Math.max(status.worstFractureFrameMs ?? 0, dt);
       if (status.frameLog.length > FRAME_LOG) status.frameLog.shift();
       countKinds();
       controls.update();

@@ -289,6 +289,26 @@ for (const name of ['stress', 'bunny-drop']) {
           `physics + fracture ${median(steps).toFixed(1)} ms a frame; ${log.at(-1).fragments} fragments, ${log.length} frames`,
       );
       assert.ok(log.length > 10, 'frames were drawn');
+      // Issue 14: the HUD graphs the last seconds of frames and shows the worst frame and
+      // the worst frame with a fracture.
+      const hud = await page.evaluate(() => {
+        const s = window.__shardkit;
+        const c = document.getElementById('hud-graph');
+        const px = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+        let lit = 0;
+        for (let i = 3; i < px.length; i += 4) if (px[i] > 0) lit++;
+        const hits = s.frameLog.filter((f) => f.fractured).map((f) => f.dt);
+        return { text: document.getElementById('hud').textContent, graph: s.hudGraph, lit, area: c.width * c.height, worstHit: s.worstFractureFrameMs, hits };
+      });
+      assert.ok(hud.graph && hud.graph.frames > 10, `the graph shows frames: ${JSON.stringify(hud.graph)}`);
+      assert.ok(hud.lit > 0.05 * hud.area, `the graph has bars: ${hud.lit} of ${hud.area} pixels drawn`);
+      assert.match(hud.text, /worst 5 s +\d+\.\d ms/);
+      assert.match(hud.text, /worst hit +\d+\.\d ms/);
+      assert.ok(hud.worstHit > 0 && hud.hits.every((dt) => dt <= hud.worstHit), `worst hit ${hud.worstHit} ms covers the logged fracture frames`);
+      console.log(
+        `stress scene: worst frame with a fracture ${hud.worstHit.toFixed(1)} ms, ${(hud.worstHit / median(dts)).toFixed(1)}× the median frame ` +
+          '(the fracture runs on the page\'s thread: issue 14 item 5 is open)',
+      );
     }
     await finish(page, errors, name);
   });
