@@ -172,6 +172,9 @@ def test_bad_structures_raise_typed_errors():
         solver.step((0, 0, float("nan")))
     with pytest.raises(shardkit.OptionsError):
         solver.step(forces=np.zeros((2, 3)))
+    # Finite but too large to square: refused, not read as no load.
+    with pytest.raises(shardkit.StressError):
+        solver.step(forces=np.full((len(fragments), 3), 1e300))
     with pytest.raises(shardkit.OptionsError):
         solver.break_bonds([-1])
     assert solver.break_bonds([10**6]) == []

@@ -104,7 +104,7 @@ pub use self_intersections::self_intersections;
 pub use solid::{Solid, SolidOptions};
 pub use stress_solver::{
     force_imbalance, BondImpulse, BondStress, NodeLoad, SolveReport, StressError, StressLimits,
-    StressMaterial, StressNode, StressSettings, StressSolver, StressStep,
+    StressMaterial, StressNode, StressSettings, StressSolver, StressStep, MAX_LOAD,
 };
 pub use support_graph::{IslandSplit, SupportGraph, SupportGraphError, WORLD};
 pub use voronoi_cells::{voronoi_cells, VoronoiCell, VoronoiError};

@@ -222,7 +222,8 @@ pub enum StressError {
     BadMaterial,
     /// No iteration, or a tolerance that is negative or NaN.
     BadSettings,
-    /// Not one load per node, or a load that is not finite.
+    /// Not one load per node, or a load that is not finite or whose force or torque
+    /// exceeds [`MAX_LOAD`] (its square would overflow in the solve).
     BadLoads,
 }
 
@@ -247,7 +248,10 @@ impl fmt::Display for StressError {
                 )
             }
             StressError::BadLoads => {
-                write!(f, "loads must be one finite force and torque per node")
+                write!(
+                    f,
+                    "loads must be one finite force and torque per node, each at most {MAX_LOAD:e} in size"
+                )
             }
         }
     }
@@ -256,6 +260,11 @@ impl fmt::Display for StressError {
 impl std::error::Error for StressError {}
 
 type Vec6 = [f64; 6];
+
+/// The largest force (N) or torque (N·m) a load may have: the solve squares and sums
+/// loads, lever arms and weights, and beyond this could overflow to infinity, which would
+/// read as no load at all.
+pub const MAX_LOAD: f64 = 1e100;
 
 /// A structure's bonds under load: solves their impulses and stresses each step, wears
 /// and breaks them, and keeps the support graph's islands.
@@ -424,11 +433,13 @@ impl StressSolver {
     /// wearing them.
     ///
     /// # Errors
-    /// [`StressError::BadLoads`] when there is not one finite load per node.
+    /// [`StressError::BadLoads`] when there is not one load per node, each finite and at
+    /// most [`MAX_LOAD`].
     pub fn solve(&mut self, loads: &[NodeLoad]) -> Result<SolveReport, StressError> {
-        let finite = |v: &[f64; 3]| v.iter().all(|x| x.is_finite());
+        // `!(x <= MAX)` also refuses NaN and infinities.
+        let fits = |v: &[f64; 3]| v.iter().all(|x| x.abs() <= MAX_LOAD);
         if loads.len() != self.nodes.len()
-            || !loads.iter().all(|l| finite(&l.force) && finite(&l.torque))
+            || !loads.iter().all(|l| fits(&l.force) && fits(&l.torque))
         {
             return Err(StressError::BadLoads);
         }
@@ -445,7 +456,8 @@ impl StressSolver {
     /// those worn through and splits their islands.
     ///
     /// # Errors
-    /// [`StressError::BadLoads`] when there is not one finite load per node.
+    /// [`StressError::BadLoads`] when there is not one load per node, each finite and at
+    /// most [`MAX_LOAD`].
     pub fn step(&mut self, loads: &[NodeLoad]) -> Result<StressStep, StressError> {
         let solve = self.solve(loads)?;
         let (damaged, broken) = if solve.residual <= self.settings.wear_residual {

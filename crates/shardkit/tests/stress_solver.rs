@@ -588,6 +588,28 @@ fn bad_inputs_get_typed_errors() {
     let mut loads = [NodeLoad::default(); 3];
     loads[0].torque[1] = f64::INFINITY;
     assert_eq!(solver.step(&loads).unwrap_err(), StressError::BadLoads);
+    // Regression: a finite load so large that its square overflowed read as no load (0
+    // iterations, residual 0, nothing stressed); it is refused now.
+    for huge in [1e300, -1e101, f64::MAX] {
+        let mut loads = [NodeLoad::default(); 3];
+        loads[1].force[2] = huge;
+        assert_eq!(
+            solver.step(&loads).unwrap_err(),
+            StressError::BadLoads,
+            "{huge}"
+        );
+    }
+    let mut loads = [NodeLoad::default(); 3];
+    loads[1].force[2] = -shardkit::MAX_LOAD;
+    let report = solver.solve(&loads).unwrap();
+    assert!(
+        report.iterations > 0 && report.residual.is_finite(),
+        "{report:?}"
+    );
+    assert!(solver
+        .stresses()
+        .iter()
+        .all(|s| s.compression.is_finite() && s.tension.is_finite() && s.shear.is_finite()));
     // No load: nothing to carry, no iteration.
     let report = solver.solve(&[NodeLoad::default(); 3]).unwrap();
     assert_eq!((report.iterations, report.residual), (0, 0.0));
