@@ -21,13 +21,14 @@ wait_for_debian() {
 # Every feature on, so that the core's `parallel` and `hulls` code is tested too; then the
 # core alone with none, as the wasm build uses it. `--tests` (not `--all-targets`) leaves
 # out the unit-test builds of the targets that have no unit tests (`test = false`: the
-# CLI and benchmark binaries, the Rapier layer's library); benches and examples build
-# and run in test mode as well.
+# CLI and benchmark binaries, the Rapier layer's library); benches build and run in test
+# mode as well. The one example (shardkit-wasm's native_fracture) has no test: clippy's
+# `--all-targets` checks that it compiles, so the test build leaves it out.
 # Each part says when it starts, so that a log shows where the time goes.
 part() { echo "== test.sh: $* (at ${SECONDS} s)"; }
 fuzz_seconds="${FUZZ_SECONDS:-5}"
 part "workspace tests, every feature"
-cargo test --workspace --all-features --tests --benches --examples --no-run "$@"
+cargo test --workspace --all-features --tests --benches --no-run "$@"
 # The fuzz targets' build (nightly, in fuzz/target: about 2.5 minutes of both cores) runs
 # from here at low priority, beside the test runs below, which leave a core idle about
 # half the time; the web tests wait for what is left of it, as the browser tests are
@@ -37,7 +38,7 @@ if [ "$fuzz_seconds" -gt 0 ]; then
   nice ./scripts/fuzz.sh --build "$fuzz_seconds" >target/fuzz-build-early.log 2>&1 &
   fuzz_build_job=$!
 fi
-cargo test --workspace --all-features --tests --benches --examples "$@"
+cargo test --workspace --all-features --tests --benches "$@"
 part "the core without features"
 cargo test -p shardkit --no-default-features --lib
 part "doc tests"
