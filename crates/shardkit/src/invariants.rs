@@ -7,7 +7,7 @@
 
 use crate::islands::triangle_components;
 use crate::mass_properties::volume;
-use crate::mesh::{FastMap, Mesh};
+use crate::mesh::Mesh;
 use crate::predicates;
 use std::fmt;
 
@@ -117,10 +117,13 @@ impl fmt::Display for InvariantError {
 
 impl std::error::Error for InvariantError {}
 
-/// Directed-edge counts per undirected point edge: `(lo → hi, hi → lo)`.
-fn edge_counts(mesh: &Mesh) -> FastMap<u64, (u32, u32)> {
-    let mut map: FastMap<u64, (u32, u32)> = FastMap::default();
-    map.reserve(mesh.triangles.len() * 3 / 2);
+/// Directed-edge counts per undirected point edge, `(lo << 32 | hi, lo → hi, hi → lo)`,
+/// in increasing key order. The half-edges of each direction are sorted apart and then
+/// merged: on large meshes this is several times faster than a hash map of the edges,
+/// whose inserts each miss the cache.
+fn edge_counts(mesh: &Mesh) -> Vec<(u64, u32, u32)> {
+    let mut up: Vec<u64> = Vec::with_capacity(mesh.triangles.len() * 3 / 2 + 1);
+    let mut down: Vec<u64> = Vec::with_capacity(mesh.triangles.len() * 3 / 2 + 1);
     for t in &mesh.triangles {
         let p = t.map(|v| mesh.points[v as usize]);
         for k in 0..3 {
@@ -128,26 +131,44 @@ fn edge_counts(mesh: &Mesh) -> FastMap<u64, (u32, u32)> {
             if a == b {
                 continue;
             }
-            let e = map
-                .entry(((a.min(b) as u64) << 32) | a.max(b) as u64)
-                .or_insert((0, 0));
+            let key = ((a.min(b) as u64) << 32) | a.max(b) as u64;
             if a < b {
-                e.0 += 1;
+                up.push(key);
             } else {
-                e.1 += 1;
+                down.push(key);
             }
         }
     }
-    map
+    up.sort_unstable();
+    down.sort_unstable();
+    let mut out = Vec::with_capacity(up.len().max(down.len()));
+    let (mut i, mut j) = (0, 0);
+    while i < up.len() || j < down.len() {
+        let key = match (up.get(i), down.get(j)) {
+            (Some(&u), Some(&d)) => u.min(d),
+            (Some(&u), None) => u,
+            (None, Some(&d)) => d,
+            (None, None) => unreachable!(),
+        };
+        let start = (i, j);
+        while up.get(i) == Some(&key) {
+            i += 1;
+        }
+        while down.get(j) == Some(&key) {
+            j += 1;
+        }
+        out.push((key, (i - start.0) as u32, (j - start.1) as u32));
+    }
+    out
 }
 
 /// Checks that the mesh is a closed, consistently oriented, edge-manifold surface:
 /// every edge is used exactly twice, once in each direction.
 pub fn check_closed(mesh: &Mesh) -> Result<(), InvariantError> {
-    let mut bad: Option<(u64, InvariantError)> = None;
-    for (&k, &(f, b)) in &edge_counts(mesh) {
+    // The counts come in key order: the first bad edge is the smallest, as reported.
+    for (k, f, b) in edge_counts(mesh) {
         let (a, c) = ((k >> 32) as u32, k as u32);
-        let err = match (f, b) {
+        return Err(match (f, b) {
             (1, 1) => continue,
             _ if f + b == 1 => InvariantError::OpenEdge { a, b: c },
             _ if f + b > 2 => InvariantError::NonManifoldEdge {
@@ -156,13 +177,9 @@ pub fn check_closed(mesh: &Mesh) -> Result<(), InvariantError> {
                 count: f + b,
             },
             _ => InvariantError::InconsistentOrientation { a, b: c },
-        };
-        // Report the smallest edge, so the message does not depend on hash order.
-        if bad.as_ref().is_none_or(|(bk, _)| k < *bk) {
-            bad = Some((k, err));
-        }
+        });
     }
-    bad.map_or(Ok(()), |(_, e)| Err(e))
+    Ok(())
 }
 
 /// Whether triangle `t` has zero area: a repeated point, or exactly collinear corners.
@@ -278,7 +295,7 @@ pub struct MeshReport {
 /// Counts every kind of problem in a mesh at once.
 pub fn inspect(mesh: &Mesh) -> MeshReport {
     let (mut boundary, mut non_manifold, mut inconsistent) = (0, 0, 0);
-    for &(f, b) in edge_counts(mesh).values() {
+    for (_, f, b) in edge_counts(mesh) {
         match (f, b) {
             (1, 1) => {}
             _ if f + b == 1 => boundary += 1,
@@ -304,5 +321,98 @@ pub fn inspect(mesh: &Mesh) -> MeshReport {
         volume: v,
         closed,
         oriented: inconsistent == 0 && (!closed || v > 0.0),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::MeshBuffers;
+    use std::collections::BTreeMap;
+
+    /// A triangle soup over `n` grid points, `t` random triangles (some with a repeated
+    /// corner), from a small LCG.
+    fn soup(seed: u64, n: u32, t: usize) -> Mesh {
+        let mut s = seed;
+        let mut next = |m: u32| {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((s >> 33) % m as u64) as u32
+        };
+        let positions = (0..n)
+            .map(|i| [i as f32, (i * i % 7) as f32, (i % 3) as f32])
+            .collect();
+        let indices = (0..3 * t).map(|_| next(n)).collect();
+        Mesh::from_buffers(MeshBuffers {
+            positions,
+            normals: None,
+            uvs: None,
+            indices,
+            materials: None,
+        })
+        .unwrap()
+    }
+
+    /// The counts the straightforward way: an ordered map of every half-edge.
+    fn reference(mesh: &Mesh) -> Vec<(u64, u32, u32)> {
+        let mut map: BTreeMap<u64, (u32, u32)> = BTreeMap::new();
+        for t in &mesh.triangles {
+            let p = t.map(|v| mesh.points[v as usize]);
+            for k in 0..3 {
+                let (a, b) = (p[k], p[(k + 1) % 3]);
+                if a != b {
+                    let e = map
+                        .entry(((a.min(b) as u64) << 32) | a.max(b) as u64)
+                        .or_default();
+                    if a < b {
+                        e.0 += 1;
+                    } else {
+                        e.1 += 1;
+                    }
+                }
+            }
+        }
+        map.into_iter().map(|(k, (f, b))| (k, f, b)).collect()
+    }
+
+    #[test]
+    fn sorted_edge_counts_match_a_map_of_half_edges() {
+        for seed in 0..200 {
+            let mesh = soup(seed, 3 + (seed % 40) as u32, 1 + (seed as usize * 7) % 90);
+            assert_eq!(edge_counts(&mesh), reference(&mesh), "seed {seed}");
+        }
+        let cube = crate::builtin::cube(1.0);
+        assert!(edge_counts(&cube).iter().all(|&(_, f, b)| (f, b) == (1, 1)));
+        assert_eq!(check_closed(&cube), Ok(()));
+    }
+
+    #[test]
+    fn check_closed_reports_the_smallest_bad_edge() {
+        for seed in 0..200 {
+            let mesh = soup(seed, 3 + (seed % 40) as u32, 1 + (seed as usize * 7) % 90);
+            let first_bad = reference(&mesh)
+                .into_iter()
+                .find(|&(_, f, b)| (f, b) != (1, 1));
+            match (check_closed(&mesh), first_bad) {
+                (Ok(()), None) => {}
+                (Err(e), Some((k, f, b))) => {
+                    let (a, c) = ((k >> 32) as u32, k as u32);
+                    let expected = if f + b == 1 {
+                        InvariantError::OpenEdge { a, b: c }
+                    } else if f + b > 2 {
+                        InvariantError::NonManifoldEdge {
+                            a,
+                            b: c,
+                            count: f + b,
+                        }
+                    } else {
+                        InvariantError::InconsistentOrientation { a, b: c }
+                    };
+                    assert_eq!(e, expected, "seed {seed}");
+                }
+                (got, want) => panic!("seed {seed}: {got:?} against {want:?}"),
+            }
+        }
     }
 }
