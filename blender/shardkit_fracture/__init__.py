@@ -358,7 +358,6 @@ class SHARDKIT_OT_fracture(bpy.types.Operator):
         )
         return {"FINISHED"}
 
-
     def add_bonds(self, context, sk, pieces, vertices, name):
         """Breakable Fixed constraints between the pieces that touch (``shardkit.bonds``),
         each at its bond's centroid, in the collection '<name> Bonds'; pieces bonded to
@@ -435,7 +434,7 @@ class SHARDKIT_PT_panel(bpy.types.Panel):
         layout.prop(s, "collection")
         layout.prop(s, "rigid_bodies")
         row = layout.row()
-        row.enabled = s.rigid_bodies
+        row.enabled = s.rigid_bodies or s.bonds  # Bond Pieces adds rigid bodies too
         row.prop(s, "density")
         layout.prop(s, "bonds")
         row = layout.row()
